@@ -1,0 +1,82 @@
+"""sla_sea: check, before running it, that a distributed co-simulation is faithful.
+
+Public API::
+
+    sla = sla_sea.load_sla("model.yaml")
+    sea = sla_sea.load_sea("mapping.yaml", sla)
+    report = sla_sea.check(sla, sea)        # every constraint, with explanations
+    timeline = sla_sea.predict(sla, sea)    # the predicted execution
+    result = sla_sea.allocate(sla, processors=3)   # needs cvxpy (imported on demand)
+    run = sla_sea.simulate(sla, sea, impls)        # the executor
+
+Heavy dependencies (cvxpy, matplotlib, mosaik) are imported only by the
+functions that need them.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from sla_sea.checker import CheckOptions, check, is_valid, iter_diagnostics
+from sla_sea.diagnostics import Diagnostic, LoadError, Severity
+from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
+from sla_sea.model import (
+    CoincidenceConstraint,
+    Dataflow,
+    LatencyConstraint,
+    Model,
+    Path,
+    Processor,
+    Sea,
+    Sla,
+)
+from sla_sea.report import Report
+from sla_sea.timeline import Timeline, predict
+
+__version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from sla_sea.allocator import allocate
+    from sla_sea.executor import simulate
+
+__all__ = [
+    "CheckOptions",
+    "CoincidenceConstraint",
+    "Dataflow",
+    "Diagnostic",
+    "LatencyConstraint",
+    "LoadError",
+    "Model",
+    "Path",
+    "Processor",
+    "Report",
+    "Sea",
+    "Severity",
+    "Sla",
+    "Timeline",
+    "__version__",
+    "allocate",
+    "check",
+    "is_valid",
+    "iter_diagnostics",
+    "load_sea",
+    "load_sea_text",
+    "load_sla",
+    "load_sla_text",
+    "predict",
+    "simulate",
+]
+
+
+def __getattr__(name: str) -> Any:
+    # Lazy: importing the allocator pulls in cvxpy, which checking must not pay for.
+    if name == "allocate":
+        from sla_sea.allocator import allocate  # noqa: PLC0415
+
+        return allocate
+    if name == "simulate":
+        from sla_sea.executor import simulate  # noqa: PLC0415
+
+        return simulate
+    msg = f"module 'sla_sea' has no attribute {name!r}"
+    raise AttributeError(msg)

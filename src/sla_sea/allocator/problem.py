@@ -1,0 +1,642 @@
+"""Build the allocation MILP: partition, order and timesteps as binary variables.
+
+The MILP is kept solver-neutral here (named variables, and rows of sparse
+coefficients) so that cuts can be appended between solves and a result can be
+explained row by row; ``solve.py`` hands it to cvxpy/HiGHS. The formulation is
+written out in ``docs/allocation.md``.
+
+Exactness rests on one observation (``timing.py``): under the read rule, a
+hop's behaviour depends only on its delay ``d``, which is 0 (same processor,
+producer earlier) or the timestep of the producer's processor (otherwise). So
+for each constraint the checker's instance-by-instance semantics can be
+evaluated for every combination of its hops' delays, and the forbidden
+combinations become no-good rows over delay indicator variables.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from math import gcd, lcm
+
+from sla_sea.allocator.config import AllocationOptions
+from sla_sea.coincidence import group_paths
+from sla_sea.model import (
+    CoincidenceConstraint,
+    Constraint,
+    Dataflow,
+    LatencyConstraint,
+    Path,
+    Processor,
+    Sea,
+    Sla,
+    default_timestep,
+)
+from sla_sea.timing import Placement, ReadRule, first_instance_at_or_after
+
+#: Above this many hop-delay combinations, a constraint is left to the cut loop.
+MAX_COMBINATIONS = 4096
+#: Up to this many, forbidden combinations are generalised into shorter no-goods.
+MAX_REDUCE = 1024
+#: Cap on the simple paths of a ``from:`` coincidence group (as the checker's).
+MAX_PATHS = 10_000
+
+
+class AllocationError(Exception):
+    """The allocation request is invalid (unknown model, bad pin, ...) or cannot be verified."""
+
+
+# --- exact hop behaviour ------------------------------------------------------
+
+
+def model_grain(sla: Sla, model: str) -> int:
+    """The largest timestep a processor running ``model`` may have (gcd of period, offset)."""
+    m = sla.model(model)
+    return gcd(m.period, m.offset) if m.offset else m.period
+
+
+def candidate_timesteps(sla: Sla, fixed: Iterable[int] = ()) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """``(closure, candidates)``: the timesteps the gcd rule can produce, and those plus ``fixed``.
+
+    The gcd rule gives a processor the gcd of its models' grains, so the values
+    it can take are the gcd-closure of the grains.
+    """
+    closure: set[int] = set()
+    for name in sla.model_names:
+        g = model_grain(sla, name)
+        closure |= {gcd(g, c) for c in closure} | {g}
+    return tuple(sorted(closure)), tuple(sorted(closure | set(fixed)))
+
+
+def delay_domain(sla: Sla, df: Dataflow, candidates: Sequence[int]) -> tuple[int, ...]:
+    """The delays ``df`` can have: 0 (same processor, before) and each feasible producer timestep."""
+    g = model_grain(sla, df.producer)
+    remote = tuple(t for t in candidates if g % t == 0)
+    return ((0,) if df.producer != df.consumer else ()) + remote
+
+
+def _rule(sla: Sla, df: Dataflow, delay: int) -> ReadRule:
+    prod = sla.model(df.producer)
+    cons = sla.model(df.consumer)
+    # The placement label does not enter the arithmetic; only the delay does.
+    where = Placement.BEFORE if delay == 0 else Placement.REMOTE
+    return ReadRule(df, where, delay, prod.period, prod.offset, cons.period, cons.offset)
+
+
+@dataclass(frozen=True, slots=True)
+class _Chain:
+    """One path's read rules for given hop delays (``latency.PathTracer`` without an SEA)."""
+
+    rules: tuple[ReadRule, ...]
+    window: int
+    steady_from: int
+
+    @classmethod
+    def of(cls, sla: Sla, path: Path, delays: Mapping[Dataflow, int]) -> _Chain:
+        rules = tuple(_rule(sla, h, delays[h]) for h in path.hops)
+        window = 1
+        for name in path.models:
+            window = lcm(window, sla.model(name).period)
+        earliest = sla.model(path.source).offset
+        for r in rules:
+            earliest = r.first_defined(earliest)
+        return cls(rules, window, earliest)
+
+    def origin(self, t: int) -> int | None:
+        x: int | None = t
+        for r in reversed(self.rules):
+            assert x is not None
+            x = r.read(x)
+            if x is None:
+                return None
+        return x
+
+
+def holds(
+    sla: Sla, constraint: Constraint, paths: Sequence[Path], delays: Mapping[Dataflow, int]
+) -> bool:
+    """Whether ``constraint`` holds when its hops have ``delays`` (the checker's semantics)."""
+    if isinstance(constraint, LatencyConstraint):
+        ch = _Chain.of(sla, constraint.path, delays)
+        cons = sla.model(constraint.path.consumer)
+        t = first_instance_at_or_after(cons.offset, cons.period, ch.steady_from)
+        for _ in range(ch.window // cons.period):
+            o = ch.origin(t)
+            assert o is not None
+            lat = t - o
+            if (constraint.min is not None and lat < constraint.min) or (
+                constraint.max is not None and lat > constraint.max
+            ):
+                return False
+            t += cons.period
+        return True
+    if not paths:
+        return True
+    cons = sla.model(constraint.consumer)
+    chains = [_Chain.of(sla, p, delays) for p in paths]
+    window = cons.period
+    for ch in chains:
+        window = lcm(window, ch.window)
+    t = max(ch.steady_from for ch in chains)
+    for _ in range(window // cons.period):
+        origins = [ch.origin(t) for ch in chains]
+        known = [o for o in origins if o is not None]
+        if max(known) - min(known) > constraint.tolerance:
+            return False
+        t += cons.period
+    return True
+
+
+def constraint_paths(sla: Sla, c: Constraint) -> tuple[Path, ...]:
+    if isinstance(c, LatencyConstraint):
+        return (c.path,)
+    return group_paths(sla, c, max_paths=MAX_PATHS)
+
+
+def constraint_hops(paths: Sequence[Path]) -> tuple[Dataflow, ...]:
+    """The distinct dataflows of ``paths``, in first-seen order."""
+    seen: dict[Dataflow, None] = {}
+    for p in paths:
+        for h in p.hops:
+            seen.setdefault(h, None)
+    return tuple(seen)
+
+
+#: A partial assignment of delays to hops: ``((dataflow, delay), ...)``.
+NoGood = tuple[tuple[Dataflow, int], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class ConstraintEncoding:
+    """How one SLA constraint enters the MILP."""
+
+    constraint: Constraint
+    paths: tuple[Path, ...]
+    hops: tuple[Dataflow, ...]
+    #: True: every forbidden delay combination is excluded up front (no cut needed).
+    exact: bool
+    combinations: int
+    #: Forbidden partial delay assignments (an empty one: the constraint never holds).
+    nogoods: tuple[NoGood, ...] = ()
+
+
+def encode_constraint(
+    sla: Sla, c: Constraint, candidates: Sequence[int], *, max_combinations: int = MAX_COMBINATIONS
+) -> ConstraintEncoding:
+    """Evaluate ``c`` on every combination of its hops' delays; keep the forbidden ones.
+
+    Forbidden combinations are generalised greedily: a hop is dropped from a
+    no-good when every delay it can take is forbidden with the others fixed,
+    which keeps each row as strong as is valid.
+    """
+    paths = constraint_paths(sla, c)
+    hops = constraint_hops(paths)
+    domains = [delay_domain(sla, h, candidates) for h in hops]
+    count = 1
+    for d in domains:
+        count *= len(d)
+    if count > max_combinations:
+        return ConstraintEncoding(c, paths, hops, exact=False, combinations=count)
+    verdict: dict[tuple[int, ...], bool] = {}
+    for combo in itertools.product(*domains):
+        verdict[combo] = holds(sla, c, paths, dict(zip(hops, combo, strict=True)))
+    forbidden = [k for k, ok in verdict.items() if not ok]
+    if count > MAX_REDUCE:
+        nogoods = tuple(tuple(zip(hops, k, strict=True)) for k in forbidden)
+        return ConstraintEncoding(c, paths, hops, True, count, nogoods)
+    patterns: list[tuple[int | None, ...]] = []
+
+    def covered(k: tuple[int, ...]) -> bool:
+        return any(all(p is None or p == v for p, v in zip(pat, k, strict=True)) for pat in patterns)
+
+    def all_forbidden(pat: tuple[int | None, ...]) -> bool:
+        free = [domains[i] if v is None else (v,) for i, v in enumerate(pat)]
+        return not any(verdict[k] for k in itertools.product(*free))
+
+    for k in forbidden:
+        if covered(k):
+            continue
+        pat: list[int | None] = list(k)
+        for i in range(len(pat)):
+            trial = list(pat)
+            trial[i] = None
+            if all_forbidden(tuple(trial)):
+                pat = trial
+        patterns.append(tuple(pat))
+    nogoods = tuple(
+        tuple((h, v) for h, v in zip(hops, pat, strict=True) if v is not None) for pat in patterns
+    )
+    return ConstraintEncoding(c, paths, hops, True, count, nogoods)
+
+
+# --- the MILP -----------------------------------------------------------------
+
+
+@dataclass(slots=True)
+class Milp:
+    """A mixed-integer linear program with named variables and rows (a builder)."""
+
+    names: list[str] = field(default_factory=list)
+    binary: list[bool] = field(default_factory=list)
+    lower: list[float] = field(default_factory=list)
+    upper: list[float] = field(default_factory=list)
+    index: dict[str, int] = field(default_factory=dict)
+    #: ``(coefficients, lo, hi, name)``: ``lo <= sum(c * x) <= hi``.
+    rows: list[tuple[dict[int, float], float | None, float | None, str]] = field(
+        default_factory=list
+    )
+    objective: dict[int, float] = field(default_factory=dict)
+    constant: float = 0.0
+
+    def var(self, name: str, *, binary: bool = True, lower: float = 0.0, upper: float = 1.0) -> int:
+        i = len(self.names)
+        self.names.append(name)
+        self.binary.append(binary)
+        self.lower.append(lower)
+        self.upper.append(upper)
+        self.index[name] = i
+        return i
+
+    def add(
+        self, coeffs: Mapping[int, float], lo: float | None, hi: float | None, name: str
+    ) -> None:
+        merged: dict[int, float] = {}
+        for k, v in coeffs.items():
+            merged[k] = merged.get(k, 0.0) + v
+        self.rows.append((merged, lo, hi, name))
+
+    def cost(self, coeffs: Mapping[int, float]) -> None:
+        for k, v in coeffs.items():
+            self.objective[k] = self.objective.get(k, 0.0) + v
+
+
+@dataclass(slots=True)
+class AllocationProblem:
+    """The MILP of one allocation request, with the maps needed to decode and cut it."""
+
+    sla: Sla
+    options: AllocationOptions
+    processors: tuple[str, ...]
+    candidates: tuple[int, ...]
+    milp: Milp
+    x: dict[tuple[str, str], int]
+    z: dict[tuple[str, int], int]
+    #: Unordered model pair (by model order) -> "first before second" binary.
+    order: dict[tuple[str, str], int]
+    #: ``(dataflow, delay)`` -> the coefficients of its 0/1 indicator.
+    indicator: dict[tuple[Dataflow, int], dict[int, float]]
+    encodings: tuple[ConstraintEncoding, ...]
+    near: Sea | None
+    #: How many cut rows have been appended by the verification loop.
+    cuts: int = 0
+
+    def add_nogood(self, nogood: NoGood, name: str) -> None:
+        """Forbid the delay assignment ``nogood`` (``not all of these together``)."""
+        coeffs: dict[int, float] = {}
+        for df, d in nogood:
+            for k, v in self.indicator[(df, d)].items():
+                coeffs[k] = coeffs.get(k, 0.0) + v
+        self.milp.add(coeffs, None, len(nogood) - 1, name)
+
+
+def model_load(sla: Sla, name: str) -> float:
+    m = sla.model(name)
+    return (m.cost or 0.0) / m.period
+
+
+def _pair(rank: Mapping[str, int], a: str, b: str) -> tuple[str, str]:
+    return (a, b) if rank[a] < rank[b] else (b, a)
+
+
+def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str]) -> None:
+    """Reject requests that name unknown models or processors, with every problem.
+
+    Raises:
+        AllocationError: the options do not fit the SLA.
+    """
+    problems: list[str] = []
+    known = set(sla.model_names)
+    procs = set(processors)
+    for m, p in opts.pinned.items():
+        if m not in known:
+            problems.append(f"pinned model `{m}` is not in the SLA")
+        if p not in procs:
+            problems.append(f"`{m}` is pinned to `{p}`, which is not one of {', '.join(processors)}")
+    for key, groups in (("together", opts.together), ("apart", opts.apart)):
+        for g in groups:
+            problems.extend(f"`{key}` names `{m}`, which is not in the SLA" for m in g if m not in known)
+    for p, t in opts.timesteps.items():
+        if p not in procs:
+            problems.append(f"timestep given for `{p}`, which is not one of {', '.join(processors)}")
+        elif t <= 0:
+            problems.append(f"timestep of `{p}` must be positive")
+    if opts.exact and len(processors) > len(known):
+        problems.append(f"exactly {len(processors)} processors cannot be used by {len(known)} models")
+    if problems:
+        raise AllocationError("; ".join(problems))
+
+
+def build_problem(
+    sla: Sla,
+    opts: AllocationOptions,
+    processors: tuple[str, ...],
+    *,
+    constraints: Sequence[Constraint] | None = None,
+    near: Sea | None = None,
+    feasibility: bool = False,
+) -> AllocationProblem:
+    """The MILP for allocating ``sla`` on ``processors`` (see ``docs/allocation.md``).
+
+    ``constraints`` restricts the SLA constraints honoured (deletion filtering);
+    ``near`` turns the objective into the repair distance to that mapping;
+    ``feasibility`` drops the objective.
+    """
+    models = sla.model_names
+    rank = {m: i for i, m in enumerate(models)}
+    n = len(models)
+    fixed_ts = dict(opts.timesteps)
+    closure, cands = candidate_timesteps(sla, fixed_ts.values())
+    grains = {m: model_grain(sla, m) for m in models}
+    loads = {m: model_load(sla, m) for m in models}
+    milp = Milp()
+    symmetric = near is None and not opts.pinned and not fixed_ts
+
+    x: dict[tuple[str, str], int] = {}
+    for i, m in enumerate(models):
+        for j, p in enumerate(processors):
+            # Identical processors: processor j holds a model of rank >= j.
+            ub = 0.0 if symmetric and j > i else 1.0
+            x[(m, p)] = milp.var(f"x[{m},{p}]", upper=ub)
+        milp.add({x[(m, p)]: 1.0 for p in processors}, 1, 1, f"assign[{m}]")
+    u = {p: milp.var(f"used[{p}]") for p in processors}
+    z: dict[tuple[str, int], int] = {}
+    for j, p in enumerate(processors):
+        for m in models:
+            milp.add({u[p]: 1.0, x[(m, p)]: -1.0}, 0, None, f"used[{p}]>=x[{m}]")
+        milp.add({u[p]: -1.0, **{x[(m, p)]: 1.0 for m in models}}, 0, None, f"used[{p}]<=sum")
+        if opts.exact:
+            milp.add({u[p]: 1.0}, 1, 1, f"exact[{p}]")
+        if symmetric and j + 1 < len(processors):
+            milp.add({u[p]: 1.0, u[processors[j + 1]]: -1.0}, 0, None, f"sym[{p}]")
+        allowed = (fixed_ts[p],) if p in fixed_ts else cands
+        for t in allowed:
+            z[(p, t)] = milp.var(f"ts[{p}]={t}")
+        milp.add({u[p]: -1.0, **{z[(p, t)]: 1.0 for t in allowed}}, 0, 0, f"one_ts[{p}]")
+        for t in allowed:
+            for m in models:
+                if grains[m] % t:
+                    milp.add({x[(m, p)]: 1.0, z[(p, t)]: 1.0}, None, 1, f"divides[{p},{t},{m}]")
+            if opts.timestep_rule == "gcd" and p not in fixed_ts:
+                # ts = gcd of the grains: no larger candidate divides them all.
+                for big in closure:
+                    if big != t and big % t == 0:
+                        fails = {x[(m, p)]: 1.0 for m in models if grains[m] % big}
+                        milp.add({z[(p, t)]: -1.0, **fails}, 0, None, f"gcd[{p},{t}<{big}]")
+        if opts.load_bound is not None:
+            milp.add(
+                {x[(m, p)]: loads[m] for m in models if loads[m]},
+                None,
+                opts.load_bound,
+                f"load[{p}]",
+            )
+    for m, p in opts.pinned.items():
+        milp.add({x[(m, p)]: 1.0}, 1, 1, f"pin[{m}]")
+    for g in opts.together:
+        for a, b in itertools.pairwise(g):
+            for p in processors:
+                milp.add({x[(a, p)]: 1.0, x[(b, p)]: -1.0}, 0, 0, f"together[{a},{b},{p}]")
+    for g in opts.apart:
+        for p in processors:
+            milp.add({x[(m, p)]: 1.0 for m in g}, None, 1, f"apart[{','.join(g)},{p}]")
+
+    chosen = sla.constraints if constraints is None else tuple(constraints)
+    encodings = tuple(encode_constraint(sla, c, cands) for c in chosen)
+    relevant: dict[Dataflow, None] = {}
+    for enc in encodings:
+        for h in enc.hops:
+            relevant.setdefault(h, None)
+
+    # Pairs whose "same processor" indicator is needed, and pairs whose order is.
+    same_pairs: dict[tuple[str, str], bool] = {}  # pair -> needs the exact (>=) side
+    order_pairs: dict[tuple[str, str], None] = {}
+    if not feasibility and near is None and opts.objective == "traffic":
+        for df in sla.dataflows:
+            if df.producer != df.consumer:
+                same_pairs.setdefault(_pair(rank, df.producer, df.consumer), False)
+    if not feasibility and near is None and opts.objective in ("balance", "processors"):
+        for df in sla.dataflows:
+            if df.producer != df.consumer:
+                same_pairs.setdefault(_pair(rank, df.producer, df.consumer), False)
+    for df in relevant:
+        if df.producer != df.consumer:
+            k = _pair(rank, df.producer, df.consumer)
+            same_pairs[k] = True
+            order_pairs.setdefault(k, None)
+    near_pairs: list[tuple[tuple[str, str], str, bool]] = []
+    if near is not None and not feasibility:
+        for proc in near.processors:
+            for i, a in enumerate(proc.order):
+                for b in proc.order[i + 1 :]:
+                    k = _pair(rank, a, b)
+                    near_pairs.append((k, proc.name, k[0] == a))
+                    order_pairs.setdefault(k, None)
+    s: dict[tuple[tuple[str, str], str], int] = {}
+
+    def same_var(k: tuple[str, str], p: str, exact: bool) -> int:
+        if (k, p) in s:
+            return s[(k, p)]
+        a, b = k
+        v = milp.var(f"same[{a},{b},{p}]")
+        s[(k, p)] = v
+        milp.add({v: 1.0, x[(a, p)]: -1.0}, None, 0, f"same<=x[{a},{b},{p}]")
+        milp.add({v: 1.0, x[(b, p)]: -1.0}, None, 0, f"same<=x[{b},{a},{p}]")
+        if exact:
+            milp.add({v: 1.0, x[(a, p)]: -1.0, x[(b, p)]: -1.0}, -1, None, f"same>=[{a},{b},{p}]")
+        return v
+
+    same: dict[tuple[str, str], dict[int, float]] = {}
+    for k, exact in same_pairs.items():
+        same[k] = {same_var(k, p, exact): 1.0 for p in processors}
+
+    order: dict[tuple[str, str], int] = {}
+    pos: dict[str, int] = {}
+    for k in order_pairs:
+        a, b = k
+        for m in k:
+            if m not in pos:
+                pos[m] = milp.var(f"pos[{m}]", binary=False, upper=float(max(n - 1, 0)))
+        r = milp.var(f"before[{a},{b}]")
+        order[k] = r
+        # A global order whose restriction to each processor is its order.
+        milp.add({pos[a]: 1.0, pos[b]: -1.0, r: float(n)}, None, n - 1, f"order1[{a},{b}]")
+        milp.add({pos[b]: 1.0, pos[a]: -1.0, r: -float(n)}, None, -1, f"order2[{a},{b}]")
+
+    indicator: dict[tuple[Dataflow, int], dict[int, float]] = {}
+    producer_ts: dict[str, dict[int, int]] = {}
+    for df in relevant:
+        a, b = df.producer, df.consumer
+        dom = delay_domain(sla, df, cands)
+        if a not in producer_ts:
+            mdom = [t for t in cands if grains[a] % t == 0]
+            producer_ts[a] = {t: milp.var(f"ts_of[{a}]={t}") for t in mdom}
+            milp.add({v: 1.0 for v in producer_ts[a].values()}, 1, 1, f"one_ts_of[{a}]")
+            for t, v in producer_ts[a].items():
+                for p in processors:
+                    if (p, t) in z:
+                        milp.add(
+                            {v: 1.0, x[(a, p)]: -1.0, z[(p, t)]: -1.0}, -1, None, f"ts_of[{a},{p},{t}]"
+                        )
+                    else:
+                        milp.add({v: 1.0, x[(a, p)]: 1.0}, None, 1, f"ts_of[{a},{p},{t}]")
+        total: dict[int, float] = {}
+        if a != b:
+            k = _pair(rank, a, b)
+            bvar = milp.var(f"d0[{df.label}]")
+            r = order[k]
+            bef: dict[int, float] = {r: 1.0} if k[0] == a else {r: -1.0}
+            bef_const = 0.0 if k[0] == a else 1.0
+            milp.add({bvar: 1.0, **{v: -c for v, c in same[k].items()}}, None, 0, f"d0<=same[{df}]")
+            milp.add({bvar: 1.0, **{v: -c for v, c in bef.items()}}, None, bef_const, f"d0<=bef[{df}]")
+            milp.add(
+                {bvar: 1.0, **{v: -c for v, c in same[k].items()}, **{v: -c for v, c in bef.items()}},
+                bef_const - 1,
+                None,
+                f"d0>=[{df}]",
+            )
+            indicator[(df, 0)] = {bvar: 1.0}
+            total[bvar] = 1.0
+        for t in dom:
+            if t == 0:
+                continue
+            w = milp.var(f"d{t}[{df.label}]")
+            indicator[(df, t)] = {w: 1.0}
+            total[w] = 1.0
+            milp.add({w: 1.0, producer_ts[a][t]: -1.0}, None, 0, f"d{t}<=ts[{df}]")
+        milp.add(total, 1, 1, f"one_delay[{df}]")
+
+    problem = AllocationProblem(
+        sla, opts, processors, cands, milp, x, z, order, indicator, encodings, near
+    )
+    for enc in encodings:
+        for i, ng in enumerate(enc.nogoods):
+            problem.add_nogood(ng, f"{enc.constraint.name}#{i}")
+
+    if feasibility:
+        return problem
+    if near is not None:
+        moves = len(near_pairs) + 1
+        for proc in near.processors:
+            for m in proc.order:
+                if (m, proc.name) in x:
+                    milp.cost({x[(m, proc.name)]: -float(moves)})
+                    milp.constant += moves
+        for k, pname, first_before in near_pairs:
+            f = milp.var(f"flip[{k[0]},{k[1]}]")
+            sv = same_var(k, pname, True)
+            r = order[k]
+            if first_before:
+                milp.add({f: 1.0, sv: -1.0, r: 1.0}, 0, None, f"flip[{k}]")
+            else:
+                milp.add({f: 1.0, sv: -1.0, r: -1.0}, -1, None, f"flip[{k}]")
+            milp.cost({f: 1.0})
+        return problem
+
+    traffic: dict[int, float] = {}
+    n_remote = 0
+    for df in sla.dataflows:
+        if df.producer == df.consumer:
+            continue
+        n_remote += 1
+        for v, c in same[_pair(rank, df.producer, df.consumer)].items():
+            traffic[v] = traffic.get(v, 0.0) - c
+    total_load = sum(loads.values())
+    lmax: int | None = None
+    if total_load > 0:
+        lmax = milp.var("max_load", binary=False, upper=total_load)
+        for p in processors:
+            milp.add({lmax: 1.0, **{x[(m, p)]: -loads[m] for m in models if loads[m]}}, 0, None, f"max_load>=load[{p}]")
+    if opts.objective == "traffic":
+        milp.cost(traffic)
+        milp.constant += n_remote
+        if lmax is not None:
+            # Secondary: below one dataflow in total, so never traded for traffic.
+            milp.cost({lmax: 0.5 / (total_load + 1.0)})
+    elif opts.objective == "balance":
+        if lmax is not None:
+            milp.cost({lmax: 1.0})
+        eps = 1e-6 / (n_remote + 1.0) if lmax is not None else 1.0
+        milp.cost({v: eps * c for v, c in traffic.items()})
+        milp.constant += eps * n_remote
+    else:
+        milp.cost({u[p]: 1.0 for p in processors})
+        eps = 0.5 / (n_remote + 1.0)
+        milp.cost({v: eps * c for v, c in traffic.items()})
+        milp.constant += eps * n_remote
+    return problem
+
+
+# --- decoding -----------------------------------------------------------------
+
+
+def decode(problem: AllocationProblem, values: Sequence[float]) -> Sea:
+    """The SEA encoded by a MILP solution: placement, order, timestep per processor.
+
+    Orders follow the solution's precedence binaries; models they leave free
+    keep the SLA's declaration order (the deterministic tie-break).
+    """
+    sla = problem.sla
+    models = sla.model_names
+    rank = {m: i for i, m in enumerate(models)}
+    placed: dict[str, list[str]] = {p: [] for p in problem.processors}
+    for m in models:
+        best = max(problem.processors, key=lambda p: values[problem.x[(m, p)]])
+        placed[best].append(m)
+    procs: list[Processor] = []
+    for p in problem.processors:
+        members = placed[p]
+        if not members:
+            continue
+        ts = next(
+            (t for (q, t), v in problem.z.items() if q == p and values[v] > 0.5),
+            None,
+        )
+        rule_ts = default_timestep(tuple(model_grain(sla, m) for m in members))
+        if ts is None:
+            ts = rule_ts
+        order = _topological(members, problem.order, values, rank)
+        given = ts != rule_ts or p in problem.options.timesteps
+        procs.append(Processor(p, tuple(order), ts, timestep_given=given))
+    return Sea(problem.options.sea or f"{sla.name}-allocated", tuple(procs))
+
+
+def _topological(
+    members: list[str],
+    order: Mapping[tuple[str, str], int],
+    values: Sequence[float],
+    rank: Mapping[str, int],
+) -> list[str]:
+    succ: dict[str, list[str]] = {m: [] for m in members}
+    indeg = dict.fromkeys(members, 0)
+    inside = set(members)
+    for (a, b), r in order.items():
+        if a in inside and b in inside:
+            first, second = (a, b) if values[r] > 0.5 else (b, a)
+            succ[first].append(second)
+            indeg[second] += 1
+    heap = [(rank[m], m) for m in members if indeg[m] == 0]
+    heapq.heapify(heap)
+    out: list[str] = []
+    while heap:
+        _, m = heapq.heappop(heap)
+        out.append(m)
+        for s in succ[m]:
+            indeg[s] -= 1
+            if indeg[s] == 0:
+                heapq.heappush(heap, (rank[s], s))
+    if len(out) != len(members):
+        # Cannot happen with a feasible solution (positions forbid cycles);
+        # fall back to the SLA order so that the checker has the last word.
+        return sorted(members, key=lambda m: rank[m])
+    return out

@@ -1,0 +1,331 @@
+"""The checker: every constraint of an SLA against an SEA, with explanations.
+
+Three levels, as in jsonschema's validator protocol: :func:`iter_diagnostics`
+yields the problems, :func:`check` returns a :class:`~sla_sea.report.Report`
+with every figure, :func:`is_valid` answers yes or no. All are pure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from sla_sea.coincidence import DEFAULT_MAX_PATHS, CoincidenceResult, check_coincidence
+from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
+from sla_sea.latency import (
+    DEFAULT_MAX_INSTANCES,
+    PathLatency,
+    PathTracer,
+    Trace,
+    check_instance_budget,
+    dataflow_latency,
+    path_latency,
+)
+from sla_sea.model import Dataflow, LatencyConstraint, Sea, Sla
+from sla_sea.report import LatencyResult, Report
+from sla_sea.timing import Placement, hyperperiod, placement
+
+
+@dataclass(frozen=True, slots=True)
+class CheckOptions:
+    """Bounds that keep an analysis finite (see ``docs/robustness.md``)."""
+
+    max_instances: int = DEFAULT_MAX_INSTANCES
+    max_paths: int = DEFAULT_MAX_PATHS
+
+
+def check_latency(
+    sla: Sla,
+    sea: Sea,
+    constraint: LatencyConstraint,
+    *,
+    hyperperiod: int,
+    max_instances: int = DEFAULT_MAX_INSTANCES,
+) -> LatencyResult:
+    """``min <= latency <= max`` at every steady-state instance of the path.
+
+    Raises:
+        AnalysisLimitError: the path's window has too many consumer instances.
+    """
+    tracer = PathTracer(sla, sea, constraint.path)
+    count = tracer.window // tracer.consumer_period
+    label = Label(constraint.span, "constraint declared here") if constraint.span else None
+    check_instance_budget(count, f"latency `{constraint.name}`", max_instances, label)
+    lo_bound = constraint.min
+    hi_bound = constraint.max
+    violations = 0
+    first: Trace | None = None
+    lat_min: tuple[int, int] | None = None
+    lat_max: tuple[int, int] | None = None
+    for t in tracer.instants(tracer.steady_from, count):
+        o = tracer.origin(t)
+        assert o is not None
+        lat = t - o
+        if lat_min is None or lat < lat_min[0]:
+            lat_min = (lat, t)
+        if lat_max is None or lat > lat_max[0]:
+            lat_max = (lat, t)
+        if (lo_bound is not None and lat < lo_bound) or (hi_bound is not None and lat > hi_bound):
+            violations += 1
+            if first is None:
+                first = tracer.trace(t)
+    assert lat_min is not None
+    assert lat_max is not None
+    wmin = tracer.trace(lat_min[1])
+    wmax = tracer.trace(lat_max[1])
+    assert wmin is not None
+    assert wmax is not None
+    scale = hyperperiod // tracer.window
+    latency = PathLatency(
+        path=constraint.path,
+        min=lat_min[0],
+        max=lat_max[0],
+        witness_min=wmin,
+        witness_max=wmax,
+        steady_from=tracer.steady_from,
+        instances=count,
+        window=tracer.window,
+    )
+    return LatencyResult(
+        constraint=constraint,
+        latency=latency,
+        ok=violations == 0,
+        violations=violations * scale,
+        instances=count * scale,
+        first=first,
+    )
+
+
+def check(
+    sla: Sla,
+    sea: Sea,
+    *,
+    options: CheckOptions | None = None,
+) -> Report:
+    """Check every constraint of ``sla`` under ``sea``; never raises for big inputs.
+
+    An analysis that would exceed ``options``' bounds becomes an ``E304``
+    diagnostic in the report instead of a hang.
+    """
+    opts = options or CheckOptions()
+    h = hyperperiod(sla, sea)
+    dataflows = tuple(dataflow_latency(sla, sea, df) for df in sla.dataflows)
+    results: list[LatencyResult | CoincidenceResult] = []
+    limits: list[Diagnostic] = []
+    paths: list[PathLatency] = []
+    for c in sla.constraints:
+        try:
+            if isinstance(c, LatencyConstraint):
+                res = check_latency(sla, sea, c, hyperperiod=h, max_instances=opts.max_instances)
+                paths.append(res.latency)
+                results.append(res)
+            else:
+                cres = check_coincidence(
+                    sla,
+                    sea,
+                    c,
+                    hyperperiod=h,
+                    max_instances=opts.max_instances,
+                    max_paths=opts.max_paths,
+                )
+                results.append(cres)
+                if c.source is None:
+                    paths.extend(
+                        path_latency(sla, sea, p, max_instances=opts.max_instances)
+                        for p in cres.paths
+                    )
+        except AnalysisLimitError as exc:
+            limits.append(exc.diagnostic)
+    diagnostics = [*limits]
+    for r in results:
+        diagnostics.extend(explain(sla, sea, r))
+    return Report(
+        sla=sla,
+        sea=sea,
+        hyperperiod=h,
+        dataflows=dataflows,
+        paths=_unique_paths(paths),
+        constraints=tuple(results),
+        diagnostics=tuple(sorted(diagnostics, key=lambda d: d.sort_key)),
+    )
+
+
+def _unique_paths(paths: list[PathLatency]) -> tuple[PathLatency, ...]:
+    seen: set[tuple[Dataflow, ...]] = set()
+    out: list[PathLatency] = []
+    for p in paths:
+        if p.path.hops not in seen:
+            seen.add(p.path.hops)
+            out.append(p)
+    return tuple(out)
+
+
+def iter_diagnostics(sla: Sla, sea: Sea, *, options: CheckOptions | None = None) -> Iterator[Diagnostic]:
+    """Every violation and analysis problem, sorted by position."""
+    yield from check(sla, sea, options=options).diagnostics
+
+
+def is_valid(sla: Sla, sea: Sea, *, options: CheckOptions | None = None) -> bool:
+    """Whether every constraint holds."""
+    return check(sla, sea, options=options).ok
+
+
+# --- explanations -----------------------------------------------------------
+
+
+def explain(sla: Sla, sea: Sea, result: LatencyResult | CoincidenceResult) -> Iterator[Diagnostic]:
+    """The diagnostic of a violated constraint (nothing when it holds)."""
+    if result.ok:
+        return
+    if isinstance(result, LatencyResult):
+        yield _explain_latency(sla, sea, result)
+    else:
+        yield _explain_coincidence(sla, sea, result)
+
+
+def _hop_labels(sla: Sla, sea: Sea, hops: tuple[Dataflow, ...]) -> list[Label]:
+    labels: list[Label] = []
+    seen: set[tuple[str, str]] = set()
+    for hop in hops:
+        where = placement(sea, hop)
+        key = (hop.producer, hop.consumer)
+        if key in seen:
+            continue
+        seen.add(key)
+        span = sea.processor_of(hop.producer).entry_span(hop.producer)
+        if span is None:
+            continue
+        labels.append(Label(span, describe_hop(sla, sea, hop, where)))
+    return labels
+
+
+def describe_hop(sla: Sla, sea: Sea, hop: Dataflow, where: Placement | None = None) -> str:
+    """Why a hop has the delay it has, in the mapping's terms."""
+    where = where or placement(sea, hop)
+    p = sea.processor_of(hop.producer)
+    c = sea.processor_of(hop.consumer)
+    if where is Placement.BEFORE:
+        return f"`{hop.producer}` runs before `{hop.consumer}` on processor `{p.name}`"
+    if where is Placement.AFTER:
+        if hop.producer == hop.consumer:
+            return f"`{hop.producer}` reads its own previous output"
+        return f"`{hop.producer}` runs after `{hop.consumer}` on processor `{p.name}`"
+    return (
+        f"`{hop.producer}` on `{p.name}` sends to `{hop.consumer}` on `{c.name}` "
+        f"one timestep ({p.timestep}) late"
+    )
+
+
+def _trace_note(trace: Trace) -> str:
+    return str(trace)
+
+
+def _explain_latency(sla: Sla, sea: Sea, r: LatencyResult) -> Diagnostic:
+    c = r.constraint
+    lat = r.latency
+    path = c.path.label
+    if c.max is not None and lat.max > c.max:
+        code = "E301"
+        message = f"path `{path}` exceeds its max latency: {lat.max} > {c.max}"
+        worst = lat.witness_max
+        fix = f"raise `max` to at least {lat.max}"
+    else:
+        code = "E302"
+        assert c.min is not None
+        message = f"path `{path}` is below its min latency: {lat.min} < {c.min}"
+        worst = lat.witness_min
+        fix = f"lower `min` to at most {lat.min}"
+    hop_hint = _latency_hint(sla, sea, worst, code == "E301")
+    notes = [
+        f"constraint `{c.name}`",
+        f"worst case at t={worst.consumer.time}: {_trace_note(worst)}",
+        f"hop delays: {', '.join(str(d) for d in worst.delays)}",
+        f"{r.violations} of {r.instances} steady-state instances violate it "
+        f"(per hyperperiod; steady from t={lat.steady_from})",
+    ]
+    return Diagnostic(
+        code=code,
+        message=message,
+        primary=Label(c.span, "constraint declared here") if c.span else None,
+        secondary=tuple(_hop_labels(sla, sea, c.path.hops)),
+        notes=tuple(notes),
+        help=f"{hop_hint}, or {fix}" if hop_hint else fix,
+    )
+
+
+def _latency_hint(sla: Sla, sea: Sea, trace: Trace, too_long: bool) -> str | None:
+    hops = trace.path.hops
+    delays = trace.delays
+    if too_long:
+        best = max(range(len(hops)), key=lambda i: (delays[i], i))
+        return _hop_fix(sea, hops[best])
+    for hop in hops:
+        if placement(sea, hop) is Placement.BEFORE:
+            return (
+                f"put `{hop.producer}` after `{hop.consumer}` on processor "
+                f"`{sea.processor_of(hop.producer).name}`"
+            )
+    return None
+
+
+def _hop_fix(sea: Sea, hop: Dataflow) -> str | None:
+    where = placement(sea, hop)
+    if where is Placement.AFTER and hop.producer != hop.consumer:
+        return (
+            f"put `{hop.producer}` before `{hop.consumer}` on processor "
+            f"`{sea.processor_of(hop.producer).name}`"
+        )
+    if where is Placement.REMOTE:
+        return (
+            f"move `{hop.producer}` to processor `{sea.processor_of(hop.consumer).name}`, "
+            f"before `{hop.consumer}`"
+        )
+    return None
+
+
+def _explain_coincidence(sla: Sla, sea: Sea, r: CoincidenceResult) -> Diagnostic:
+    c = r.constraint
+    first = r.first
+    assert first is not None
+    notes = [f"first violating instance: `{first.consumer}`"]
+    for tr in first.traces:
+        delays = ", ".join(str(d) for d in tr.delays)
+        notes.append(
+            f"path `{tr.path.label}` brings data from `{tr.origin}` "
+            f"(age {tr.latency}; hop delays {delays}): {tr}"
+        )
+    hint: str | None = None
+    if first.divergence is not None:
+        d = first.divergence
+        notes.append(
+            f"the paths' delays differ at hop `{d.dataflow.label}`: {d.delay} "
+            f"({describe_hop(sla, sea, d.dataflow, d.placement)})"
+        )
+        hint = _hop_fix(sea, d.dataflow)
+        if hint is None and d.placement is Placement.BEFORE:
+            hint = (
+                f"align the periods or offsets of `{d.dataflow.producer}` and "
+                f"`{d.dataflow.consumer}`"
+            )
+    notes.append(
+        f"{r.violations} of {r.instances} steady-state instances of `{c.consumer}` violate it "
+        f"(per hyperperiod; steady from t={r.steady_from})"
+    )
+    hops: tuple[Dataflow, ...] = tuple(h for tr in first.traces for h in tr.path.hops)
+    tol = f" (tolerance {c.tolerance})"
+    return Diagnostic(
+        code="E303",
+        message=(
+            f"coincidence `{c.name}` at `{c.consumer}` is violated: "
+            f"origins differ by {first.spread}{tol}"
+        ),
+        primary=Label(c.span, "constraint declared here") if c.span else None,
+        secondary=tuple(_hop_labels(sla, sea, hops)),
+        notes=tuple(notes),
+        help=(
+            f"{hint}, or move a model so that every path crosses the same delays"
+            if hint
+            else "reorder the models inside a processor, or move a model to another processor"
+        ),
+    )
+

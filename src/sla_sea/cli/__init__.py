@@ -1,0 +1,82 @@
+"""Command-line interface: ``sla-check`` and ``sla <command>``.
+
+The only package that prints, reads the environment or picks exit codes.
+Each command is a module with ``add_parser(subparsers)`` and ``run(args) -> int``;
+commands that need heavy dependencies (cvxpy, matplotlib, mosaik) import them
+inside ``run`` so that ``sla-check`` stays light.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from importlib import import_module
+
+from sla_sea import __version__
+
+#: Subcommand name -> module under ``sla_sea.cli`` (imported on demand).
+COMMANDS: dict[str, str] = {
+    "check": "sla_sea.cli.check",
+    "allocate": "sla_sea.cli.allocate",
+    "simulate": "sla_sea.cli.simulate",
+    "plot": "sla_sea.cli.plot",
+}
+
+COMMAND_HELP: dict[str, str] = {
+    "check": "check an SLA's constraints under one or more SEA mappings",
+    "allocate": "search partitions and mappings that satisfy every constraint (ILP)",
+    "simulate": "run the model implementations under an SEA",
+    "plot": "draw the predicted execution timeline",
+}
+
+
+def _available(name: str) -> bool:
+    try:
+        import_module(COMMANDS[name])
+    except ModuleNotFoundError as exc:
+        # Only a missing command module hides the command; a missing
+        # dependency of a present module must surface when it runs.
+        return exc.name != COMMANDS[name]
+    return True
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``sla <command> ...``; returns the exit code."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = argparse.ArgumentParser(
+        prog="sla",
+        description="Check, allocate, simulate and draw SLA/SEA co-simulation architectures.",
+    )
+    parser.add_argument("--version", action="version", version=f"sla_sea {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    # Build only the parser of the requested command: importing every command
+    # module would cost start-up time that `sla check` must not pay.
+    wanted = args_list[0] if args_list and args_list[0] in COMMANDS else None
+    for name in COMMANDS:
+        if wanted is not None and name != wanted:
+            sub.add_parser(name, help=COMMAND_HELP[name])
+            continue
+        if not _available(name):
+            continue
+        module = import_module(COMMANDS[name])
+        module.add_parser(sub)
+    args = parser.parse_args(args_list)
+    module = import_module(COMMANDS[args.command])
+    code: int = module.run(args)
+    return code
+
+
+def check_main(argv: Sequence[str] | None = None) -> int:
+    """``sla-check MODEL MAPPING...``: the same as ``sla check``."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    return main(["check", *args_list])
+
+
+def entry_sla() -> None:
+    raise SystemExit(main())
+
+
+def entry_check() -> None:
+    raise SystemExit(check_main())

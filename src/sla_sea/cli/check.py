@@ -1,0 +1,157 @@
+"""``sla check MODEL MAPPING...`` (also ``sla-check``): the gate."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path as FsPath
+from typing import Any
+
+from sla_sea.checker import CheckOptions, check
+from sla_sea.diagnostics import LoadError
+from sla_sea.latency import DEFAULT_MAX_INSTANCES
+from sla_sea.coincidence import DEFAULT_MAX_PATHS
+from sla_sea.loader import load_sea, load_sla
+from sla_sea.render.json import render_json
+from sla_sea.render.outcome import Outcome
+from sla_sea.render.text import Style, render_diagnostics, render_text, summary_line
+
+FORMATS = ("auto", "text", "json", "junit", "sarif", "github")
+
+
+def add_parser(sub: Any) -> None:
+    p: argparse.ArgumentParser = sub.add_parser(
+        "check",
+        help="check an SLA's constraints under one or more SEA mappings",
+        description=(
+            "Check every latency and coincidence constraint of MODEL under each MAPPING. "
+            "Exit codes: 0 all constraints hold, 1 a constraint is violated, 2 bad input."
+        ),
+    )
+    p.add_argument("model", help="the SLA file (model.yaml)")
+    p.add_argument("mappings", nargs="+", metavar="mapping", help="SEA file(s) (mapping.yaml)")
+    p.add_argument(
+        "--format",
+        "-f",
+        choices=FORMATS,
+        default="auto",
+        help="report format (auto: github under GITHUB_ACTIONS, else text)",
+    )
+    p.add_argument("-o", "--output", help="write the report to this file; a summary goes to stdout")
+    p.add_argument("--strict", action="store_true", help="warnings fail the check too")
+    p.add_argument("--quiet", "-q", action="store_true", help="print only the summary lines")
+    p.add_argument("--no-color", action="store_true", help="never colour the text output")
+    p.add_argument(
+        "--max-instances",
+        type=int,
+        default=DEFAULT_MAX_INSTANCES,
+        help=f"refuse analyses that enumerate more instances (default {DEFAULT_MAX_INSTANCES})",
+    )
+    p.add_argument(
+        "--max-paths",
+        type=int,
+        default=DEFAULT_MAX_PATHS,
+        help=f"refuse `from:` groups with more simple paths (default {DEFAULT_MAX_PATHS})",
+    )
+
+
+def _read(path: str) -> str | None:
+    try:
+        return FsPath(path).read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def run_check(
+    model: str, mappings: list[str], options: CheckOptions
+) -> tuple[list[Outcome], dict[str, str]]:
+    """Load and check; every input problem becomes an outcome, never an exception."""
+    sources: dict[str, str] = {}
+    for f in (model, *mappings):
+        text = _read(f)
+        if text is not None:
+            sources[f] = text
+    try:
+        sla = load_sla(model)
+    except LoadError as exc:
+        return [Outcome(model, m, None, exc.diagnostics) for m in mappings], sources
+    outcomes: list[Outcome] = []
+    for m in mappings:
+        try:
+            sea = load_sea(m, sla)
+        except LoadError as exc:
+            outcomes.append(Outcome(model, m, None, exc.diagnostics))
+            continue
+        outcomes.append(Outcome(model, m, check(sla, sea, options=options)))
+    return outcomes, sources
+
+
+def _use_color(args: argparse.Namespace, stream: Any) -> bool:
+    if args.no_color or os.environ.get("NO_COLOR"):
+        return False
+    return bool(getattr(stream, "isatty", lambda: False)())
+
+
+def render(fmt: str, outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False) -> str:
+    """The report of ``outcomes`` in format ``fmt`` (``auto`` already resolved)."""
+    if fmt == "json":
+        return render_json(outcomes, sources)
+    if fmt in ("junit", "sarif", "github"):
+        from importlib import import_module  # noqa: PLC0415 - formats load on demand
+
+        module = import_module(f"sla_sea.render.{fmt}")
+        text: str = module.render(outcomes, sources)
+        return text
+    return render_text_outcomes(outcomes, sources, style, quiet=quiet)
+
+
+def render_text_outcomes(
+    outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False
+) -> str:
+    parts: list[str] = []
+    several = len(outcomes) > 1
+    for o in outcomes:
+        if quiet:
+            continue
+        if o.report is None:
+            parts.append(render_diagnostics(o.errors, sources, style) + "\n")
+        else:
+            parts.append(render_text(o.report, sources, style=style, tables=not several))
+    if several or quiet or any(o.report is None for o in outcomes):
+        parts.append(summaries(outcomes, style))
+    return "\n".join(parts)
+
+
+def summaries(outcomes: list[Outcome], style: Style) -> str:
+    lines = []
+    for o in outcomes:
+        if o.report is None:
+            n = len(o.errors)
+            lines.append(f"{style.error('ERROR')}: {o.mapping_file}: {n} input error{'s' * (n != 1)}")
+        else:
+            lines.append(f"{o.mapping_file}: {summary_line(o.report, style)}")
+    return "\n".join(lines) + "\n"
+
+
+def run(args: argparse.Namespace) -> int:
+    options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
+    outcomes, sources = run_check(args.model, list(args.mappings), options)
+    fmt = args.format
+    if fmt == "auto":
+        fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    style = Style(color=_use_color(args, sys.stdout))
+    code = max(o.exit_code(strict=args.strict) for o in outcomes)
+    if args.output:
+        from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
+
+        body = render(fmt, outcomes, sources, Style(color=False))
+        try:
+            write_atomic(args.output, body)
+        except AtomicWriteError as exc:
+            sys.stderr.write(f"error: {exc}\n")
+            return 2
+        sys.stdout.write(summaries(outcomes, style))
+        return code
+    sys.stdout.write(render(fmt, outcomes, sources, style, quiet=args.quiet))
+    return code

@@ -1,0 +1,113 @@
+"""``sla plot MODEL MAPPING -o timeline.svg|png``: draw the predicted execution.
+
+The picture format comes from the extension of ``-o``. matplotlib is imported
+only when this command runs (``pip install sla_sea[plot]``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path as FsPath
+from typing import Any
+
+from sla_sea.diagnostics import LoadError
+from sla_sea.source import Span
+
+MISSING_SUPPORT_MESSAGE = (
+    "error: `sla plot` needs matplotlib, which is not installed\n"
+    "  = help: pip install 'sla_sea[plot]'\n"
+)
+
+
+def add_parser(sub: Any) -> None:
+    p: argparse.ArgumentParser = sub.add_parser(
+        "plot",
+        help="draw the predicted execution timeline",
+        description=(
+            "Draw the predicted execution of MODEL under MAPPING: one lane per processor, "
+            "one box per model instance, arrows from each read to the producer instance it "
+            "reads. By default the first violated coincidence constraint of each consumer is "
+            "drawn at its first violating instance."
+        ),
+    )
+    p.add_argument("model", help="the SLA file (model.yaml)")
+    p.add_argument("mapping", help="the SEA file (mapping.yaml)")
+    p.add_argument("-o", "--output", required=True, help="picture file: .svg or .png")
+    p.add_argument("--from", dest="start", type=int, help="first logical time drawn")
+    p.add_argument("--to", dest="stop", type=int, help="logical time where drawing stops")
+    p.add_argument(
+        "--path",
+        action="append",
+        default=[],
+        help='draw the reads along this path, e.g. "A -> B -> C" (repeatable)',
+    )
+    p.add_argument(
+        "--constraint",
+        action="append",
+        default=None,
+        help="draw this constraint (repeatable); default: the violated coincidences",
+    )
+    p.add_argument("--title", help="title above the picture")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sla_sea.checker import check  # noqa: PLC0415
+    from sla_sea.loader import load_sea, load_sla, parse_path  # noqa: PLC0415
+    from sla_sea.render.text import render_diagnostics  # noqa: PLC0415
+
+    ext = FsPath(args.output).suffix.lower().lstrip(".")
+    if ext not in ("svg", "png"):
+        sys.stderr.write(
+            f"error: cannot tell the picture format from `{args.output}`\n"
+            "  = help: name the output `timeline.svg` or `timeline.png`\n"
+        )
+        return 2
+    sources: dict[str, str] = {}
+    for f in (args.model, args.mapping):
+        try:
+            sources[f] = FsPath(f).read_text(encoding="utf-8-sig")
+        except (OSError, UnicodeDecodeError):
+            pass
+    try:
+        sla = load_sla(args.model)
+        sea = load_sea(args.mapping, sla)
+        paths = []
+        for i, text in enumerate(args.path):
+            # The option text is the "file" the diagnostics quote.
+            where = "--path" if len(args.path) == 1 else f"--path[{i + 1}]"
+            sources[where] = text
+            paths.append(parse_path(text, sla, Span.point(where, 1, 1)))
+    except LoadError as exc:
+        sys.stderr.write(render_diagnostics(exc.diagnostics, sources) + "\n")
+        return 2
+    try:
+        from sla_sea.plot import PlotError, render_timeline  # noqa: PLC0415
+    except ModuleNotFoundError as exc:
+        if exc.name and exc.name.split(".")[0] == "matplotlib":
+            sys.stderr.write(MISSING_SUPPORT_MESSAGE)
+            return 2
+        raise
+    report = check(sla, sea)
+    try:
+        data = render_timeline(
+            report.timeline,
+            ext,
+            start=args.start,
+            stop=args.stop,
+            paths=paths,
+            constraints=args.constraint,
+            title=args.title,
+        )
+    except PlotError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+    from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
+
+    try:
+        write_atomic(args.output, data)
+    except AtomicWriteError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+    sys.stdout.write(f"wrote {args.output} ({len(data)} bytes)\n")
+    return 0

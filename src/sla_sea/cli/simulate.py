@@ -1,0 +1,170 @@
+"""``sla simulate MODEL MAPPING --models FILE``: run the implementations under an SEA.
+
+Prints the scenario's step-response figures (P1 to P4) against their
+requirements, and exits 0 when all hold, 1 otherwise; scenarios without
+requirements print the figures without a verdict. Implementations are imported
+only from the module the user names with ``--models``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Mapping
+from typing import Any
+
+from sla_sea.diagnostics import LoadError
+from sla_sea.executor import TICKS_PER_SECOND, Run, simulate
+from sla_sea.implementation import ImplementationError, build_implementations, load_module
+from sla_sea.loader import load_sea, load_sla
+from sla_sea.metrics import Scenario, evaluate
+from sla_sea.render.text import Style, render_diagnostics
+
+
+def add_parser(sub: Any) -> None:
+    p: argparse.ArgumentParser = sub.add_parser(
+        "simulate",
+        help="run the model implementations under an SEA",
+        description=(
+            "Run MODEL's implementations under MAPPING with the SEA step semantics. "
+            "Exit codes: 0 the scenario's requirements hold (or it has none), "
+            "1 a requirement fails, 2 bad input."
+        ),
+    )
+    p.add_argument("model", help="the SLA file (model.yaml)")
+    p.add_argument("mapping", help="the SEA file (mapping.yaml)")
+    p.add_argument(
+        "--models",
+        required=True,
+        help="Python file or module with the implementations (it defines build(sla, *, scenario))",
+    )
+    p.add_argument("--scenario", type=int, default=None, help="scenario number (module's SCENARIOS)")
+    p.add_argument("--duration", type=float, default=None, help="logical seconds to run")
+    p.add_argument("--trace", help="write a CSV trace (t in seconds, one column per output)")
+    p.add_argument(
+        "--record",
+        action="append",
+        default=[],
+        metavar="MODEL.PORT",
+        help="output to trace (repeatable; default: the scenario's signal)",
+    )
+    p.add_argument(
+        "--engine",
+        choices=("inprocess", "mosaik"),
+        default="inprocess",
+        help="in-process executor (default) or one mosaik process per processor",
+    )
+    p.add_argument(
+        "--address",
+        action="append",
+        default=[],
+        metavar="PROCESSOR=HOST:PORT",
+        help="with --engine mosaik: reach an already running processor at this address",
+    )
+
+
+def _fail(message: str) -> int:
+    sys.stderr.write(f"error: {message}\n")
+    return 2
+
+
+def _format_metrics(scenario: Scenario, run: Run, style: Style) -> tuple[str, bool]:
+    times = run.seconds()
+    values = [float(v) for v in run.traces[scenario.signal]]  # type: ignore[arg-type]
+    m = evaluate(scenario, times, values)
+    lines = [
+        f"scenario {scenario.number} ({scenario.name}): {scenario.description}",
+        f"signal `{scenario.signal}`: {scenario.start} -> {scenario.command}",
+    ]
+    figures: Mapping[str, tuple[str, float | None, str]] = {
+        "settling_time": ("P1 settling time (+-5 %)", m.settling_time, "s"),
+        "overshoot": ("P2 overshoot", m.overshoot, "%"),
+        "rise_time": ("P3 rise time (10-90 %)", m.rise_time, "s"),
+        "steady_state_error": ("P4 steady-state error", m.steady_state_error, "%"),
+    }
+    verdicts = {v.requirement.metric: v for v in m.verdicts or ()}
+    for metric, (label, value, unit) in figures.items():
+        shown = "n/a" if value is None else f"{value:.2f} {unit}"
+        v = verdicts.get(metric)
+        if v is None:
+            lines.append(f"  {label:28} {shown}")
+        else:
+            mark = style.ok("met") if v.passed else style.error("NOT MET")
+            lines.append(f"  {label:28} {shown:12} {mark} ({v.requirement.description})")
+    passed = m.passed
+    if passed is None:
+        lines.append("no requirements defined for this scenario: figures only")
+        return "\n".join(lines) + "\n", True
+    lines.append("all requirements met" if passed else "a requirement is not met")
+    return "\n".join(lines) + "\n", passed
+
+
+def run(args: argparse.Namespace) -> int:
+    style = Style(color=sys.stdout.isatty())
+    try:
+        sla = load_sla(args.model)
+        sea = load_sea(args.mapping, sla)
+    except LoadError as exc:
+        sys.stdout.write(render_diagnostics(exc.diagnostics, {}, style) + "\n")
+        return 2
+    try:
+        module = load_module(args.models)
+    except ImplementationError as exc:
+        return _fail(str(exc))
+    scenarios: Mapping[int, Scenario] = getattr(module, "SCENARIOS", {})
+    scenario = None
+    if args.scenario is not None or scenarios:
+        number = args.scenario if args.scenario is not None else min(scenarios, default=1)
+        if scenarios and number not in scenarios:
+            return _fail(
+                f"unknown scenario {number}: `{args.models}` defines "
+                + ", ".join(str(k) for k in sorted(scenarios))
+            )
+        scenario = scenarios.get(number)
+    per_s = TICKS_PER_SECOND[sla.time_unit]
+    seconds = args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
+    duration = round(seconds * per_s)
+    record = list(args.record)
+    if scenario is not None and scenario.signal not in record:
+        record.insert(0, scenario.signal)
+    number = scenario.number if scenario else args.scenario
+    try:
+        if args.engine == "mosaik":
+            from sla_sea.engines.mosaik_engine import simulate_mosaik  # noqa: PLC0415
+
+            addresses = dict(a.split("=", 1) for a in args.address)
+            result = simulate_mosaik(
+                args.model,
+                args.mapping,
+                args.models,
+                scenario=number,
+                duration=duration,
+                record=record,
+                provenance=False,
+                addresses=addresses or None,
+            )
+        else:
+            impls = build_implementations(module, sla, scenario=number)
+            result = simulate(sla, sea, impls, duration=duration, record=record)
+    except ImplementationError as exc:
+        return _fail(str(exc))
+    except ImportError as exc:
+        return _fail(str(exc))
+    except ValueError as exc:
+        return _fail(str(exc))
+    if args.trace:
+        from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
+
+        try:
+            write_atomic(args.trace, result.to_csv())
+        except AtomicWriteError as exc:
+            return _fail(str(exc))
+    sys.stdout.write(
+        f"simulated {seconds:g} s of `{sla.name}` on `{sea.name}` "
+        f"({len(sea.processors)} processor{'s' * (len(sea.processors) != 1)}, engine {args.engine})\n"
+    )
+    if scenario is None:
+        return 0
+    text, ok = _format_metrics(scenario, result, style)
+    sys.stdout.write(text)
+    return 0 if ok else 1

@@ -1,0 +1,470 @@
+"""The coincidence constraint, instance by instance (formalism 6).
+
+For every steady-state instance ``(n, t)`` of the consumer, the origins of the
+group's paths must be equal (within the tolerance). Equal min/max latencies do
+not imply that: the comparison is made per instance.
+
+Explicit groups trace each path. ``from: S`` groups are every simple path from
+``S`` to the consumer, and they are never enumerated: the paths are factored
+through the strongly connected components (:func:`sla_sea.graph.path_dag`),
+and the set of origin instants of ``S`` that reach each model instance is
+propagated backwards from the consumer instance, memoised on
+``(model, instant)``. A mesh with 10^9 simple paths costs what one with 10
+costs: the model instances that matter, times the dataflows entering them.
+Each distinct origin keeps one back-pointer, from which a witness (a real
+simple path and its trace) is rebuilt. See ``docs/performance.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import lcm
+
+from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
+from sla_sea.graph import PathDag, PathLimitError, Segment, path_dag, simple_paths
+from sla_sea.latency import (
+    DEFAULT_MAX_INSTANCES,
+    Instance,
+    PathTracer,
+    Trace,
+    check_instance_budget,
+)
+from sla_sea.model import CoincidenceConstraint, Dataflow, Path, Sea, Sla
+from sla_sea.timing import Placement, ReadRule, placement, read_rule
+
+#: Default cap on the simple segments inside one cycle of a ``from:`` group
+#: (the paths themselves are never enumerated).
+DEFAULT_MAX_PATHS = 100_000
+
+
+@dataclass(frozen=True, slots=True)
+class Divergence:
+    """The hop that makes the oldest data older than the newest, and why."""
+
+    dataflow: Dataflow
+    delay: int
+    placement: Placement
+
+
+@dataclass(frozen=True, slots=True)
+class CoincidenceViolation:
+    """The first violating consumer instance and what each path delivered there."""
+
+    consumer: Instance
+    #: One trace per path (explicit group) or per distinct origin (``from:``), oldest first.
+    traces: tuple[Trace, ...]
+    spread: int
+    divergence: Divergence | None
+
+
+@dataclass(frozen=True, slots=True)
+class CoincidenceResult:
+    """Verdict of one coincidence constraint over one steady-state window."""
+
+    constraint: CoincidenceConstraint
+    #: Explicit groups: every path. ``from:`` groups: the witness paths of the
+    #: first violation (or, when the constraint holds, of the first steady instance).
+    paths: tuple[Path, ...]
+    ok: bool
+    #: Violating and examined consumer instances per hyperperiod ``H``.
+    violations: int
+    instances: int
+    #: First consumer instant at or after which no path of the group reads an initial value.
+    steady_from: int
+    max_spread: int
+    first: CoincidenceViolation | None
+    #: How many paths the group has (``from:`` groups: counted, not enumerated).
+    path_count: int = 0
+
+
+def group_paths(
+    sla: Sla, constraint: CoincidenceConstraint, *, max_paths: int = DEFAULT_MAX_PATHS
+) -> tuple[Path, ...]:
+    """The constraint's paths: explicit, or every simple path ``from:`` the source.
+
+    For a ``from:`` group this enumerates, which can take exponential time:
+    :func:`check_coincidence` never calls it for them.
+
+    Raises:
+        AnalysisLimitError: a ``from:`` group has more than ``max_paths`` simple paths.
+    """
+    if constraint.source is None:
+        return constraint.paths
+    out: list[Path] = []
+    for p in simple_paths(sla, constraint.source, constraint.consumer, inputs=constraint.inputs):
+        out.append(p)
+        if len(out) > max_paths:
+            raise AnalysisLimitError(
+                _limit(
+                    constraint,
+                    f"more than {max_paths} simple paths",
+                    "list the paths explicitly, or limit them with `inputs:`",
+                )
+            )
+    return tuple(out)
+
+
+def _limit(constraint: CoincidenceConstraint, what: str, help_: str) -> Diagnostic:
+    return Diagnostic(
+        code="E304",
+        message=(
+            f"coincidence `{constraint.name}` has {what} from "
+            f"`{constraint.source}` to `{constraint.consumer}`"
+        ),
+        primary=Label(constraint.span, "constraint declared here") if constraint.span else None,
+        help=help_,
+    )
+
+
+def _divergence(sea: Sea, oldest: Trace, newest: Trace) -> Divergence | None:
+    # Blame the hop of the oldest data that the newest data did not take and
+    # that adds the most delay: changing it is the smallest fix that can align
+    # the origins (ties go to the hop nearest the consumer).
+    shared = set(newest.path.hops)
+    best: tuple[int, int, Dataflow] | None = None
+    for i, (hop, delay) in enumerate(zip(oldest.path.hops, oldest.delays, strict=True)):
+        if hop in shared:
+            continue
+        if best is None or (delay, i) >= (best[0], best[1]):
+            best = (delay, i, hop)
+    if best is None:
+        return None
+    return Divergence(best[2], best[0], placement(sea, best[2]))
+
+
+def check_coincidence(
+    sla: Sla,
+    sea: Sea,
+    constraint: CoincidenceConstraint,
+    *,
+    hyperperiod: int,
+    max_instances: int = DEFAULT_MAX_INSTANCES,
+    max_paths: int = DEFAULT_MAX_PATHS,
+) -> CoincidenceResult:
+    """Evaluate ``constraint`` over one steady-state window of its paths.
+
+    Counts are scaled to one ``hyperperiod`` of the whole system (the pattern
+    of the group repeats with the lcm of its own periods, which divides it).
+
+    Raises:
+        AnalysisLimitError: too many instances, or (``from:`` groups) too many
+            simple segments inside one cycle.
+    """
+    if constraint.source is not None:
+        return _check_from(
+            sla,
+            sea,
+            constraint,
+            hyperperiod=hyperperiod,
+            max_instances=max_instances,
+            max_segments=max_paths,
+        )
+    paths = group_paths(sla, constraint, max_paths=max_paths)
+    consumer = sla.model(constraint.consumer)
+    tracers = [PathTracer(sla, sea, p) for p in paths]
+    window = consumer.period
+    for tr in tracers:
+        window = lcm(window, tr.window)
+    count = window // consumer.period
+    label = Label(constraint.span, "constraint declared here") if constraint.span else None
+    check_instance_budget(count, f"coincidence `{constraint.name}`", max_instances, label)
+    scale = hyperperiod // window if hyperperiod % window == 0 else 1
+    steady = max((tr.steady_from for tr in tracers), default=consumer.offset)
+    if not tracers:
+        # A `from:` group with no path constrains nothing: it holds trivially.
+        return CoincidenceResult(constraint, paths, True, 0, count * scale, steady, 0, None, 0)
+    violations = 0
+    max_spread = 0
+    first: CoincidenceViolation | None = None
+    t = steady
+    for _ in range(count):
+        origins = [tr.origin(t) for tr in tracers]
+        lo = min(o for o in origins if o is not None)
+        hi = max(o for o in origins if o is not None)
+        spread = hi - lo
+        max_spread = max(max_spread, spread)
+        if spread > constraint.tolerance:
+            violations += 1
+            if first is None:
+                first = _violation(sea, tracers, origins, t, spread)
+        t += consumer.period
+    return CoincidenceResult(
+        constraint=constraint,
+        paths=paths,
+        ok=violations == 0,
+        violations=violations * scale,
+        instances=count * scale,
+        steady_from=steady,
+        max_spread=max_spread,
+        first=first,
+        path_count=len(paths),
+    )
+
+
+def _violation(
+    sea: Sea, tracers: list[PathTracer], origins: list[int | None], t: int, spread: int
+) -> CoincidenceViolation:
+    traces: list[Trace] = []
+    seen: set[int] = set()
+    explicit_limit = 16  # beyond that, one witness per distinct origin is clearer
+    for tr, o in sorted(zip(tracers, origins, strict=True), key=lambda x: x[1] or 0):
+        if len(tracers) > explicit_limit and o in seen:
+            continue
+        assert o is not None
+        seen.add(o)
+        trace = tr.trace(t)
+        assert trace is not None
+        traces.append(trace)
+    oldest, newest = traces[0], traces[-1]
+    return CoincidenceViolation(
+        consumer=Instance(oldest.consumer.model, t),
+        traces=tuple(traces),
+        spread=spread,
+        divergence=_divergence(sea, oldest, newest),
+    )
+
+
+# --- `from:` groups: origin propagation -------------------------------------
+
+#: Per distinct origin, how it got there: (segment index, entry dataflow index;
+#: -1 when the segment starts at the source).
+_Back = tuple[int, int]
+
+
+#: A segment ending at some model, its read rules consumer side first, and the
+#: dataflows entering its first model as (rule, producer); () at the source.
+_Step = tuple[Segment, tuple[ReadRule, ...], tuple[tuple[ReadRule, str], ...]]
+
+
+class OriginPropagator:
+    """The origin instants of ``source`` reaching each model instance, memoised.
+
+    ``origins(t)`` maps every distinct origin instant reaching the consumer
+    instance at ``t`` along some simple path of the group to a back-pointer;
+    ``witness(t, o)`` rebuilds one such path and its trace. The cost of a call
+    is the number of new ``(model, instant)`` pairs it meets times the
+    dataflows entering them; pairs shared with earlier calls are free.
+    """
+
+    def __init__(self, sla: Sla, sea: Sea, dag: PathDag) -> None:
+        self.dag = dag
+        rules = {
+            df: read_rule(sla, sea, df)
+            for segs in dag.segments.values()
+            for s in segs
+            for df in s.hops
+        }
+        rules.update({df: read_rule(sla, sea, df) for ins in dag.entries.values() for df in ins})
+        self.rules = rules
+        self._exits: dict[str, list[_Step]] = {}
+        for v, segs in dag.segments.items():
+            self._exits[v] = [
+                (
+                    seg,
+                    tuple(rules[h] for h in reversed(seg.hops)),
+                    ()
+                    if seg.entry == dag.source
+                    else tuple((rules[df], df.producer) for df in dag.entries[seg.entry]),
+                )
+                for seg in segs
+            ]
+        self._memo: dict[tuple[str, int], dict[int, _Back]] = {}
+
+    @property
+    def states(self) -> int:
+        """``(model, instant)`` pairs evaluated so far."""
+        return len(self._memo)
+
+    def steady_from(self, sla: Sla) -> int:
+        """The first consumer instant from which no simple path reads an initial value.
+
+        Exact: each path's warm-up ends at the fold of ``first_defined`` along
+        it (as :class:`~sla_sea.latency.PathTracer` computes), ``first_defined``
+        is monotone, so the latest end over all paths is a max-plus dynamic
+        programme over the same factorisation.
+        """
+        dag = self.dag
+        latest: dict[str, int] = {}
+        for v in dag.order:
+            best: int | None = None
+            for seg, back_rules, ins in self._exits[v]:
+                if seg.entry == dag.source:
+                    start = sla.model(dag.source).offset
+                else:
+                    start = max(r.first_defined(latest[p]) for r, p in ins)
+                for r in reversed(back_rules):
+                    start = r.first_defined(start)
+                best = start if best is None else max(best, start)
+            assert best is not None
+            latest[v] = best
+        return latest[dag.consumer]
+
+    def origins(self, t: int) -> dict[int, _Back]:
+        """Distinct origin instants reaching the consumer instance at ``t``.
+
+        Raises:
+            ValueError: a path reads an initial value at ``t`` (before ``steady_from``).
+        """
+        memo = self._memo
+        root = (self.dag.consumer, t)
+        pending: dict[tuple[str, int], list[tuple[_Back, tuple[str, int] | int]]] = {}
+        stack = [root]
+        while stack:
+            key = stack[-1]
+            if key in memo:
+                stack.pop()
+                continue
+            deps = pending.get(key)
+            if deps is None:
+                deps = self._deps(key)
+                pending[key] = deps
+                missing = [d for _, d in deps if isinstance(d, tuple) and d not in memo]
+                if missing:
+                    stack.extend(missing)
+                    continue
+            out: dict[int, _Back] = {}
+            for back, dep in deps:
+                if isinstance(dep, int):
+                    out.setdefault(dep, back)
+                else:
+                    for o in memo[dep]:
+                        out.setdefault(o, back)
+            memo[key] = out
+            del pending[key]
+            stack.pop()
+        return memo[root]
+
+    def _deps(self, key: tuple[str, int]) -> list[tuple[_Back, tuple[str, int] | int]]:
+        # An int dependency is an origin itself: the segment starts at the source.
+        v, x = key
+        deps: list[tuple[_Back, tuple[str, int] | int]] = []
+        for si, (_, back_rules, ins) in enumerate(self._exits[v]):
+            y = x
+            for r in back_rules:
+                got = r.read(y)
+                if got is None:
+                    raise ValueError(f"initial value read at {v}@{x}")
+                y = got
+            if not ins:
+                deps.append(((si, -1), y))
+                continue
+            for ei, (r, p) in enumerate(ins):
+                z = r.read(y)
+                if z is None:
+                    raise ValueError(f"initial value read at {v}@{x}")
+                deps.append(((si, ei), (p, z)))
+        return deps
+
+    def witness(self, t: int, origin: int) -> Trace:
+        """One simple path bringing data of ``origin`` to the consumer at ``t``, traced."""
+        dag = self.dag
+        hops: list[Dataflow] = []
+        times: list[int] = [t]
+        key = (dag.consumer, t)
+        self.origins(t)
+        while True:
+            v, x = key
+            si, ei = self._memo[key][origin]
+            seg, back_rules, ins = self._exits[v][si]
+            y = x
+            for h, r in zip(reversed(seg.hops), back_rules, strict=True):
+                got = r.read(y)
+                assert got is not None
+                y = got
+                hops.append(h)
+                times.append(y)
+            if ei < 0:
+                break
+            r, p = ins[ei]
+            z = r.read(y)
+            assert z is not None
+            hops.append(dag.entries[seg.entry][ei])
+            times.append(z)
+            key = (p, z)
+        hops.reverse()
+        times.reverse()
+        path = Path(tuple(hops))
+        return Trace(path, tuple(Instance(m, tt) for m, tt in zip(path.models, times, strict=True)))
+
+
+def _check_from(
+    sla: Sla,
+    sea: Sea,
+    constraint: CoincidenceConstraint,
+    *,
+    hyperperiod: int,
+    max_instances: int,
+    max_segments: int,
+) -> CoincidenceResult:
+    assert constraint.source is not None
+    label = Label(constraint.span, "constraint declared here") if constraint.span else None
+    try:
+        dag = path_dag(
+            sla,
+            constraint.source,
+            constraint.consumer,
+            inputs=constraint.inputs,
+            max_segments=max_segments,
+        )
+    except PathLimitError as exc:
+        raise AnalysisLimitError(
+            _limit(
+                constraint,
+                f"more than {exc.limit} simple paths inside one cycle",
+                "list the paths explicitly, limit them with `inputs:`, or break the cycle",
+            )
+        ) from exc
+    consumer = sla.model(constraint.consumer)
+    window = consumer.period
+    for m in dag.models:
+        window = lcm(window, sla.model(m).period)
+    count = window // consumer.period
+    check_instance_budget(count, f"coincidence `{constraint.name}`", max_instances, label)
+    scale = hyperperiod // window if hyperperiod % window == 0 else 1
+    if dag.count == 0:
+        # A `from:` group with no path constrains nothing: it holds trivially.
+        return CoincidenceResult(
+            constraint, (), True, 0, count * scale, consumer.offset, 0, None, 0
+        )
+    prop = OriginPropagator(sla, sea, dag)
+    steady = prop.steady_from(sla)
+    violations = 0
+    max_spread = 0
+    first: CoincidenceViolation | None = None
+    t = steady
+    for _ in range(count):
+        origins = prop.origins(t)
+        spread = max(origins) - min(origins)
+        max_spread = max(max_spread, spread)
+        if spread > constraint.tolerance:
+            violations += 1
+            if first is None:
+                first = _from_violation(sea, prop, t, sorted(origins), spread)
+        t += consumer.period
+    if first is not None:
+        paths = tuple(tr.path for tr in first.traces)
+    else:
+        paths = tuple(prop.witness(steady, o).path for o in sorted(prop.origins(steady)))
+    return CoincidenceResult(
+        constraint=constraint,
+        paths=paths,
+        ok=violations == 0,
+        violations=violations * scale,
+        instances=count * scale,
+        steady_from=steady,
+        max_spread=max_spread,
+        first=first,
+        path_count=dag.count,
+    )
+
+
+def _from_violation(
+    sea: Sea, prop: OriginPropagator, t: int, origins: list[int], spread: int
+) -> CoincidenceViolation:
+    traces = tuple(prop.witness(t, o) for o in origins)
+    return CoincidenceViolation(
+        consumer=Instance(prop.dag.consumer, t),
+        traces=traces,
+        spread=spread,
+        divergence=_divergence(sea, traces[0], traces[-1]),
+    )

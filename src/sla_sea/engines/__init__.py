@@ -1,0 +1,25 @@
+"""Execution engines: the in-process executor and the distributed mosaik engine.
+
+``ENGINES`` names each engine's entry point; the mosaik one is imported only
+when asked for, because mosaik is an optional dependency.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from sla_sea.executor import Run, simulate
+
+
+def _mosaik(*args: Any, **kwargs: Any) -> Run:
+    from sla_sea.engines.mosaik_engine import simulate_mosaik
+
+    return simulate_mosaik(*args, **kwargs)
+
+
+#: Engine name -> entry point. ``inprocess`` takes objects (``executor.simulate``);
+#: ``mosaik`` takes files (``mosaik_engine.simulate_mosaik``).
+ENGINES: dict[str, Callable[..., Run]] = {"inprocess": simulate, "mosaik": _mosaik}
+
+__all__ = ["ENGINES"]

@@ -1,0 +1,342 @@
+"""Distributed execution on mosaik: one OS process per logical processor (issue 8).
+
+Every processor of the SEA becomes a mosaik simulator (:mod:`.mosaik_processor`)
+in its own process, started by mosaik or already running at an address and
+reached with mosaik's ``connect``. Every inter-processor dataflow becomes a
+mosaik connection ``time_shifted=ts_producer``; values carry the instant of the
+producer instance, and the receiving processor applies the read rule of
+formalism 4 itself. The results equal :func:`sla_sea.executor.simulate`'s, read
+for read (``docs/distributed.md`` gives the mapping and its limits).
+
+mosaik is optional: it is imported only inside these functions, and its
+absence raises :class:`MosaikMissingError`.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Collection, Mapping, Sequence
+from dataclasses import dataclass
+from math import gcd
+from pathlib import Path as FsPath
+from types import MappingProxyType, ModuleType
+from typing import Any
+
+from sla_sea.executor import DEFAULT_INITIAL, TICKS_PER_SECOND, ObservedRead, Run
+from sla_sea.model import Dataflow, Model, Port, Processor, Sea, Sla, Value
+
+MISSING_SUPPORT_MESSAGE = (
+    "the mosaik engine needs mosaik: install it with `pip install 'sla_sea[mosaik]'`"
+)
+
+#: The module mosaik starts, once per processor.
+PROCESSOR_MODULE = "sla_sea.engines.mosaik_processor"
+
+
+class MosaikMissingError(RuntimeError):
+    """mosaik (or mosaik-api-v3) is not installed."""
+
+
+def require_mosaik() -> ModuleType:
+    """Import mosaik, or raise :class:`MosaikMissingError` with the install hint."""
+    try:
+        import mosaik
+        import mosaik_api_v3  # noqa: F401
+    except ImportError as exc:
+        raise MosaikMissingError(MISSING_SUPPORT_MESSAGE) from exc
+    return mosaik
+
+
+# --- what travels between the orchestrator and the processes -----------------
+
+
+def attr_name(key: str, model: str, port: str) -> str:
+    """The mosaik attribute of ``model.port`` in system ``key``."""
+    return f"{key}/{model}.{port}"
+
+
+def decode_value(v: Any) -> Value:
+    """JSON turns tuples into lists; give them back their type."""
+    if isinstance(v, list):
+        return tuple(v)
+    return v  # type: ignore[no-any-return]
+
+
+def system_spec(sla: Sla, sea: Sea) -> dict[str, Any]:
+    """The part of an SLA/SEA that execution needs, as JSON-able data."""
+    return {
+        "name": sla.name,
+        "time_unit": sla.time_unit,
+        "models": [
+            {
+                "name": m.name,
+                "period": m.period,
+                "offset": m.offset,
+                "inputs": list(m.input_names),
+                "outputs": list(m.output_names),
+                "initial": dict(m.initial),
+            }
+            for m in sla.models
+        ],
+        "dataflows": [[d.producer, d.output, d.consumer, d.input] for d in sla.dataflows],
+        "processors": [
+            {"name": p.name, "order": list(p.order), "timestep": p.timestep}
+            for p in sea.processors
+        ],
+    }
+
+
+def system_from_spec(spec: Mapping[str, Any]) -> tuple[Sla, Sea]:
+    """Inverse of :func:`system_spec` (constraints are not carried: execution ignores them)."""
+    models = tuple(
+        Model(
+            m["name"],
+            int(m["period"]),
+            int(m["offset"]),
+            inputs=tuple(Port(p) for p in m["inputs"]),
+            outputs=tuple(Port(p) for p in m["outputs"]),
+            initial=MappingProxyType({k: decode_value(v) for k, v in m["initial"].items()}),
+        )
+        for m in spec["models"]
+    )
+    dataflows = tuple(Dataflow(*d) for d in spec["dataflows"])
+    sla = Sla(spec["name"], spec["time_unit"], models, dataflows)
+    sea = Sea(
+        spec["name"],
+        tuple(
+            Processor(p["name"], tuple(p["order"]), int(p["timestep"]))
+            for p in spec["processors"]
+        ),
+    )
+    return sla, sea
+
+
+# --- the orchestrator ----------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class MosaikJob:
+    """One system to run: the objects, how processes get them, and what to record.
+
+    With ``files`` (model, mapping), every process loads them with
+    :mod:`sla_sea.loader`; without, the SLA/SEA travel inline in ``init``.
+    """
+
+    sla: Sla
+    sea: Sea
+    models: str
+    duration: int
+    scenario: int | None = None
+    record: tuple[str, ...] = ()
+    provenance: bool = False
+    sample_period: int | None = None
+    #: Passed to the models module's ``build(sla, scenario=..., faults=...)``.
+    faults: Mapping[str, tuple[int, float]] | None = None
+    files: tuple[str, str] | None = None
+
+
+def simulate_mosaik(
+    model_path: str,
+    mapping_path: str,
+    models_spec: str,
+    *,
+    scenario: int | None,
+    duration: int,
+    record: Collection[str],
+    provenance: bool,
+    sample_period: int | None = None,
+    addresses: Mapping[str, str] | None = None,
+    faults: Mapping[str, tuple[int, float]] | None = None,
+) -> Run:
+    """Run the system of ``model_path``/``mapping_path`` with one mosaik process per processor.
+
+    ``addresses`` maps a processor name to ``host:port`` where a processor process
+    already waits (``python -m sla_sea.engines.mosaik_processor HOST:PORT --remote``);
+    the others are started by mosaik. ``faults`` (model -> (tick, bias)) is passed
+    to the models module's ``build`` in every process. Results equal :func:`sla_sea.executor.simulate`'s.
+
+    Raises:
+        MosaikMissingError: mosaik is not installed.
+        ValueError: an unknown processor in ``addresses`` or an unknown recorded
+            output.
+    """
+    require_mosaik()
+    from sla_sea import loader  # type: ignore[attr-defined, unused-ignore]
+
+    sla = loader.load_sla(model_path)
+    sea = loader.load_sea(mapping_path, sla)
+    job = MosaikJob(
+        sla,
+        sea,
+        _portable(models_spec),
+        duration,
+        scenario=scenario,
+        record=tuple(record),
+        provenance=provenance,
+        sample_period=sample_period,
+        faults=dict(faults) if faults else None,
+        files=(str(FsPath(model_path).resolve()), str(FsPath(mapping_path).resolve())),
+    )
+    return run_jobs([job], addresses=addresses)[0]
+
+
+def _portable(spec: str) -> str:
+    """A models path that another process (another cwd) still finds."""
+    path = FsPath(spec)
+    if spec.endswith(".py") or path.exists():
+        return str(path.resolve())
+    return spec
+
+
+def run_jobs(
+    jobs: Sequence[MosaikJob],
+    *,
+    addresses: Mapping[str, str] | None = None,
+    shared: bool | None = None,
+) -> list[Run]:
+    """Run ``jobs`` in one mosaik world and return one :class:`Run` each.
+
+    With one job (``shared`` false), each processor is its own simulator
+    process, named after the processor. With ``shared``, the systems run side by
+    side: process ``k`` hosts processor ``k`` of every system (independent
+    entities, no connection between systems), which costs a few processes for
+    hundreds of systems; the differential tests use it.
+    """
+    mosaik = require_mosaik()
+    if shared is None:
+        shared = len(jobs) > 1
+    if not shared and len(jobs) != 1:
+        msg = "without `shared`, a world runs exactly one system"
+        raise ValueError(msg)
+    for job in jobs:
+        _check_record(job)
+    runs = [_empty_run(job) for job in jobs]
+    until = max((j.duration for j in jobs), default=0)
+    if until <= 0:
+        return runs
+
+    # Which simulator hosts processor i of job j.
+    def slot(j: int, i: int) -> str:
+        return f"slot{i}" if shared else jobs[j].sea.processors[i].name
+
+    entries: dict[str, list[dict[str, Any]]] = {}
+    for j, job in enumerate(jobs):
+        base: dict[str, Any] = {
+            "models": job.models,
+            "scenario": job.scenario,
+            "duration": job.duration,
+            "record": list(job.record),
+            "provenance": job.provenance,
+            "faults": {m: list(f) for m, f in (job.faults or {}).items()},
+        }
+        if job.files is not None:
+            base["model"], base["mapping"] = job.files
+        else:
+            base["spec"] = system_spec(job.sla, job.sea)
+        for i, proc in enumerate(job.sea.processors):
+            entries.setdefault(slot(j, i), []).append(
+                {**base, "key": str(j), "processor": proc.name}
+            )
+    addresses = dict(addresses or {})
+    unknown = sorted(set(addresses) - set(entries))
+    if unknown:
+        msg = "no processor " + ", ".join(f"`{u}`" for u in unknown) + " to connect to"
+        raise ValueError(msg)
+    cmd = f"{sys.executable} -m {PROCESSOR_MODULE} %(addr)s"
+    sim_config: dict[str, dict[str, str]] = {
+        name: ({"connect": addresses[name]} if name in addresses else {"cmd": cmd})
+        for name in entries
+    }
+    unit = jobs[0].sla.time_unit
+    world = mosaik.World(
+        sim_config,
+        time_resolution=1 / TICKS_PER_SECOND.get(unit, 1),
+        skip_greetings=True,
+        configure_logging=False,
+        # Pushed delivery: a value sent at t over a connection shifted by d is
+        # handed over at the first step >= t + d, never dropped (see docs).
+        cache=False,
+    )
+    with world:
+        factories = {name: world.start(name, entities=es) for name, es in entries.items()}
+        entity: dict[tuple[int, int], Any] = {}
+        for j, job in enumerate(jobs):
+            for i, _ in enumerate(job.sea.processors):
+                entity[(j, i)] = factories[slot(j, i)].Processor(key=str(j))
+        for j, job in enumerate(jobs):
+            index = {p.name: i for i, p in enumerate(job.sea.processors)}
+            for df in job.sla.dataflows:
+                a = job.sea.processor_of(df.producer)
+                b = job.sea.processor_of(df.consumer)
+                if a.name == b.name:
+                    continue
+                src = attr_name(str(j), df.producer, df.output)
+                world.connect(
+                    entity[(j, index[a.name])],
+                    entity[(j, index[b.name])],
+                    (src, attr_name(str(j), df.consumer, df.input)),
+                    time_shifted=a.timestep,
+                    # mosaik needs a first value on a shifted connection;
+                    # None leaves the port's initial value in place.
+                    initial_data={src: None},
+                )
+        world.run(until=until, print_progress=False)
+        results: dict[tuple[int, int], dict[str, Any]] = {}
+        for (j, i), _ in entity.items():
+            results[(j, i)] = factories[slot(j, i)].results(str(j))
+    for j, job in enumerate(jobs):
+        _fill_run(job, runs[j], [results[(j, i)] for i in range(len(job.sea.processors))])
+    return runs
+
+
+def _check_record(job: MosaikJob) -> None:
+    for r in job.record:
+        model, _, port = r.partition(".")
+        if not job.sla.has_model(model) or port not in job.sla.model(model).output_names:
+            msg = f"cannot record `{r}`: no such output"
+            raise ValueError(msg)
+
+
+def _sample_times(job: MosaikJob) -> tuple[int, list[int]]:
+    """The executor's sampling: every ``sample`` ticks among its base steps."""
+    base = 0
+    for p in job.sea.processors:
+        base = gcd(base, p.timestep)
+    period_gcd = 0
+    for m in job.sla.models:
+        period_gcd = gcd(period_gcd, m.period)
+    sample = job.sample_period or period_gcd or 1
+    base = base or 1
+    return sample, [t for t in range(0, job.duration, base) if t % sample == 0]
+
+
+def _empty_run(job: MosaikJob) -> Run:
+    sample, _ = _sample_times(job)
+    return Run(time_unit=job.sla.time_unit, sample_period=sample)
+
+
+def _fill_run(job: MosaikJob, run: Run, results: list[dict[str, Any]]) -> None:
+    _, run.times = _sample_times(job)
+    history: dict[str, list[Any]] = {}
+    for res in results:
+        history.update(res["history"])
+    for r in job.record:
+        model, port = r.split(".", 1)
+        initial = job.sla.model(model).initial.get(port, DEFAULT_INITIAL)
+        changes = history.get(r, [])
+        trace: list[Value] = []
+        k, current = 0, initial
+        for t in run.times:
+            while k < len(changes) and changes[k][0] <= t:
+                current = decode_value(changes[k][1])
+                k += 1
+            trace.append(current)
+        run.traces[r] = trace
+    if job.provenance:
+        # The executor's order: by instant, then processor, then model order.
+        reads: list[tuple[int, int, int, ObservedRead]] = []
+        for i, res in enumerate(results):
+            for n, (consumer, port, t, src) in enumerate(res["reads"] or ()):
+                reads.append((t, i, n, ObservedRead(consumer, port, t, src)))
+        reads.sort(key=lambda r: (r[0], r[1], r[2]))
+        run.reads = [r[3] for r in reads]

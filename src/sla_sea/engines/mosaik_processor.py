@@ -1,0 +1,290 @@
+"""A mosaik simulator process that runs logical processors (formalism 3, 9).
+
+Started by mosaik through ``cmd`` (``python -m sla_sea.engines.mosaik_processor
+HOST:PORT``), or standalone and waiting for mosaik's ``connect``
+(``python -m sla_sea.engines.mosaik_processor HOST:PORT --remote``). What it
+runs arrives in ``init``: one entry per hosted logical processor, each naming
+its SLA/SEA (files, read with :mod:`sla_sea.loader`, or an inline spec), the
+models module, the scenario and the duration. Each hosted processor is one
+mosaik entity; the simulator steps at the gcd of its processors' timesteps, and
+a processor acts only at multiples of its own timestep (with one processor per
+process, as ``sla simulate --engine mosaik`` starts them, that is its timestep).
+
+Every published value travels as ``[source_time, value]``: the instant of the
+producer instance that wrote it. The receiver buffers what arrives and accepts
+a value only once ``source_time + ts_producer <= t`` (formalism 4), so the
+read rule is applied here, exactly, whatever mosaik's delivery time; the
+engine's time-shifted connections only guarantee that nothing due at ``t`` is
+still in flight when the consumer steps at ``t`` (``docs/distributed.md``).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from math import gcd
+from types import ModuleType
+from typing import Any
+
+import mosaik_api_v3
+
+from sla_sea.engines.mosaik_engine import attr_name, decode_value, system_from_spec
+from sla_sea.executor import DEFAULT_INITIAL
+from sla_sea.implementation import (
+    Implementation,
+    ImplementationError,
+    build_implementations,
+    load_module,
+)
+from sla_sea.model import Sea, Sla, Value
+
+MODEL = "Processor"
+
+
+@dataclass(slots=True)
+class _Channel:
+    """A remote input: what has arrived and not yet become due, and the current value."""
+
+    delay: int
+    value: Value
+    source: int | None = None
+    last_seen: int = -1
+    pending: deque[tuple[int, Value]] = field(default_factory=deque)
+
+
+@dataclass(slots=True)
+class _Job:
+    name: str
+    period: int
+    offset: int
+    impl: Implementation
+    #: (port, producer, output, remote)
+    inputs: list[tuple[str, str, str, bool]]
+    outputs: tuple[str, ...]
+
+
+@dataclass(slots=True)
+class _Lp:
+    """One hosted logical processor of one system."""
+
+    key: str
+    timestep: int
+    duration: int
+    jobs: list[_Job]
+    channels: dict[tuple[str, str], _Channel]
+    latest: dict[tuple[str, str], tuple[Value, int | None]]
+    #: Output ports with a consumer on another processor.
+    published: set[tuple[str, str]]
+    recorded: set[tuple[str, str]]
+    history: dict[str, list[tuple[int, Value]]]
+    reads: list[tuple[str, str, int, int | None]] | None
+    updated: dict[str, list[Any]] = field(default_factory=dict)
+    #: Input attribute name -> channel key.
+    attr_in: dict[str, tuple[str, str]] = field(default_factory=dict)
+
+
+_MODULES: dict[str, ModuleType] = {}
+
+
+def _load_system(entry: Mapping[str, Any]) -> tuple[Sla, Sea]:
+    if "spec" in entry:
+        return system_from_spec(entry["spec"])
+    from sla_sea import loader  # type: ignore[attr-defined, unused-ignore]
+
+    sla = loader.load_sla(entry["model"])
+    return sla, loader.load_sea(entry["mapping"], sla)
+
+
+def _implementations(
+    module: ModuleType, sla: Sla, scenario: int | None, faults: Mapping[str, Any] | None
+) -> dict[str, Implementation]:
+    if not faults:
+        return build_implementations(module, sla, scenario=scenario)
+    # ``build_implementations`` has no ``faults``: call the module's own
+    # ``build`` (the R-ROSACE models take it) and check its answer the same way.
+    impls = dict(
+        module.build(sla, scenario=scenario, faults={m: tuple(f) for m, f in faults.items()})
+    )
+    missing = [m for m in sla.model_names if m not in impls]
+    if missing:
+        msg = "no implementation for model(s) " + ", ".join(f"`{m}`" for m in missing)
+        raise ImplementationError(msg)
+    return impls
+
+
+def build_lp(entry: Mapping[str, Any]) -> _Lp:
+    """The state of one hosted processor, from its ``init`` entry."""
+    sla, sea = _load_system(entry)
+    key = str(entry["key"])
+    proc = sea.processor(entry["processor"])
+    spec = str(entry["models"])
+    module = _MODULES.get(spec)
+    if module is None:
+        module = _MODULES[spec] = load_module(spec)
+    impls = _implementations(module, sla, entry.get("scenario"), entry.get("faults"))
+    mine = set(proc.order)
+    latest: dict[tuple[str, str], tuple[Value, int | None]] = {}
+    for name in proc.order:
+        m = sla.model(name)
+        for p in m.outputs:
+            latest[(name, p.name)] = (m.initial.get(p.name, DEFAULT_INITIAL), None)
+    jobs: list[_Job] = []
+    channels: dict[tuple[str, str], _Channel] = {}
+    attr_in: dict[str, tuple[str, str]] = {}
+    for name in proc.order:
+        m = sla.model(name)
+        inputs: list[tuple[str, str, str, bool]] = []
+        for df in sla.inputs_of(name):
+            remote = df.producer not in mine
+            inputs.append((df.input, df.producer, df.output, remote))
+            if remote:
+                initial = sla.initial_value(df)
+                channels[(name, df.input)] = _Channel(
+                    sea.processor_of(df.producer).timestep,
+                    DEFAULT_INITIAL if initial is None else initial,
+                )
+                attr_in[attr_name(key, name, df.input)] = (name, df.input)
+        jobs.append(_Job(name, m.period, m.offset, impls[name], inputs, m.output_names))
+    published = {
+        (df.producer, df.output)
+        for df in sla.dataflows
+        if df.producer in mine and df.consumer not in mine
+    }
+    recorded: set[tuple[str, str]] = set()
+    for r in entry.get("record", ()):
+        model, port = str(r).split(".", 1)
+        if model in mine:
+            recorded.add((model, port))
+    return _Lp(
+        key=key,
+        timestep=proc.timestep,
+        duration=int(entry["duration"]),
+        jobs=jobs,
+        channels=channels,
+        latest=latest,
+        published=published,
+        recorded=recorded,
+        history={f"{m}.{p}": [] for m, p in recorded},
+        reads=[] if entry.get("provenance") else None,
+        attr_in=attr_in,
+    )
+
+
+def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
+    """Buffer what arrived, then, if ``lp`` acts at ``t``, run one LP step (formalism 3)."""
+    lp.updated = {}
+    for attr, by_source in received.items():
+        key = lp.attr_in.get(attr)
+        if key is None:
+            continue
+        ch = lp.channels[key]
+        for item in by_source.values():
+            # None is the initial data that mosaik requires on a
+            # time-shifted connection: the port's initial value stands.
+            if item is None:
+                continue
+            src = int(item[0])
+            if src > ch.last_seen:
+                ch.last_seen = src
+                ch.pending.append((src, decode_value(item[1])))
+    if t % lp.timestep or t >= lp.duration:
+        return
+    for ch in lp.channels.values():
+        while ch.pending and ch.pending[0][0] + ch.delay <= t:
+            ch.source, ch.value = ch.pending.popleft()
+    latest = lp.latest
+    for job in lp.jobs:
+        if t < job.offset or (t - job.offset) % job.period:
+            continue
+        values: dict[str, Value] = {}
+        for port, producer, output, remote in job.inputs:
+            src: int | None
+            if remote:
+                ch = lp.channels[(job.name, port)]
+                values[port], src = ch.value, ch.source
+            else:
+                values[port], src = latest[(producer, output)]
+            if lp.reads is not None:
+                lp.reads.append((job.name, port, t, src))
+        outputs = job.impl.step(t, values)
+        for port in job.outputs:
+            v = outputs[port]
+            k = (job.name, port)
+            latest[k] = (v, t)
+            if k in lp.published:
+                lp.updated[attr_name(lp.key, job.name, port)] = [t, v]
+            if k in lp.recorded:
+                lp.history[f"{job.name}.{port}"].append((t, v))
+
+
+class ProcessorSim(mosaik_api_v3.Simulator):  # type: ignore[misc]
+    """mosaik's view of the hosted logical processors: one entity each."""
+
+    def __init__(self) -> None:
+        super().__init__(
+            {
+                "api_version": "3.0",
+                "type": "time-based",
+                "models": {},
+                "extra_methods": ["results"],
+            }
+        )
+        self.entries: dict[str, Mapping[str, Any]] = {}
+        self.lps: dict[str, _Lp] = {}
+        self.step_size = 1
+
+    def init(
+        self,
+        sid: str,
+        time_resolution: float = 1.0,
+        entities: list[dict[str, Any]] | None = None,
+    ) -> dict[str, Any]:
+        attrs: list[str] = []
+        g = 0
+        for entry in entities or []:
+            lp = build_lp(entry)
+            self.lps[lp.key] = lp
+            g = gcd(g, lp.timestep)
+            attrs.extend(lp.attr_in)
+            attrs.extend(attr_name(lp.key, m, p) for m, p in sorted(lp.published))
+        self.step_size = g or 1
+        self.meta["models"][MODEL] = {
+            "public": True,
+            "params": ["key"],
+            "attrs": sorted(set(attrs)),
+        }
+        return dict(self.meta)
+
+    def create(self, num: int, model: str, key: str = "") -> list[dict[str, Any]]:
+        if num != 1 or key not in self.lps:
+            msg = f"no hosted processor `{key}` (or more than one requested)"
+            raise ValueError(msg)
+        return [{"eid": key, "type": model}]
+
+    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
+        for key, lp in self.lps.items():
+            step_lp(lp, time, inputs.get(key, {}))
+        return time + self.step_size
+
+    def get_data(self, outputs: dict[str, list[str]]) -> dict[str, Any]:
+        data: dict[str, Any] = {}
+        for eid, attrs in outputs.items():
+            updated = self.lps[eid].updated
+            data[eid] = {a: updated[a] for a in attrs if a in updated}
+        return data
+
+    def results(self, key: str) -> dict[str, Any]:
+        """What processor ``key`` observed: reads and the history of recorded outputs."""
+        lp = self.lps[key]
+        return {"reads": lp.reads, "history": lp.history}
+
+
+def main() -> None:
+    mosaik_api_v3.start_simulation(
+        ProcessorSim(), "sla_sea logical processor", configure_logging=False
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,232 @@
+"""The executor: runs model implementations under an SEA (formalism 3, 4 and 9).
+
+Logical processors run one after another at each logical instant, which gives
+the results of the concurrent execution the formalism defines: a processor
+publishes its outputs with timestamp ``t + ts``, strictly after ``t``, so no
+processor can see what another produced at the same instant, whatever order
+they are stepped in. Inside a processor, models run in the mapping's order and
+share memory.
+
+Every value carries the instant of the producer instance that wrote it, so the
+executor records, for each read, which instance it actually got (observed
+provenance): the differential tests compare that with :mod:`sla_sea.timing`.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections import deque
+from collections.abc import Callable, Collection, Mapping
+from dataclasses import dataclass, field
+from math import gcd
+
+from sla_sea.implementation import Implementation
+from sla_sea.model import Sea, Sla, Value
+
+#: Ticks per second for each time unit (the trace's ``t`` column is in seconds).
+TICKS_PER_SECOND: dict[str, int] = {"s": 1, "ms": 1_000, "us": 1_000_000, "ns": 1_000_000_000}
+
+#: What a port without a declared initial value holds before its producer runs.
+DEFAULT_INITIAL: Value = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class ObservedRead:
+    """One read: ``consumer.input`` at ``time`` got the value of the producer at ``source``."""
+
+    consumer: str
+    input: str
+    time: int
+    source: int | None  # None: the port's initial value
+
+
+@dataclass(slots=True)
+class Run:
+    """What an execution produced: sampled output traces and observed provenance."""
+
+    time_unit: str
+    sample_period: int
+    times: list[int] = field(default_factory=list)
+    traces: dict[str, list[Value]] = field(default_factory=dict)
+    reads: list[ObservedRead] | None = None
+
+    def seconds(self) -> list[float]:
+        per = TICKS_PER_SECOND[self.time_unit]
+        return [t / per for t in self.times]
+
+    def to_csv(self) -> str:
+        """Header ``t,model.port,...``; ``t`` in seconds; one row per sample."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        cols = list(self.traces)
+        w.writerow(["t", *cols])
+        per = TICKS_PER_SECOND[self.time_unit]
+        for i, t in enumerate(self.times):
+            w.writerow([repr(t / per), *(_cell(self.traces[c][i]) for c in cols)])
+        return buf.getvalue()
+
+
+def _cell(v: Value) -> str:
+    if isinstance(v, bool):
+        return "1" if v else "0"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+@dataclass(slots=True)
+class _Input:
+    port: str
+    producer: str
+    output: str
+    remote: bool
+    initial: Value
+
+
+@dataclass(slots=True)
+class _Job:
+    name: str
+    period: int
+    offset: int
+    impl: Implementation
+    inputs: list[_Input]
+    #: Remote channels fed by each output port of this model.
+    publishes: dict[str, list[deque[tuple[int, Value, int]]]]
+
+
+@dataclass(slots=True)
+class _Channel:
+    """An inter-processor dataflow: pending (timestamp, value, source) and the current one."""
+
+    pending: deque[tuple[int, Value, int]]
+    value: Value
+    source: int | None
+
+
+def simulate(
+    sla: Sla,
+    sea: Sea,
+    implementations: Mapping[str, Implementation],
+    *,
+    duration: int,
+    record: Collection[str] = (),
+    provenance: bool = False,
+    sample_period: int | None = None,
+    on_step: Callable[[int], None] | None = None,
+) -> Run:
+    """Run every model under ``sea`` for ``duration`` ticks (``0 <= t < duration``).
+
+    ``record`` names outputs (``model.port``) to sample every ``sample_period``
+    ticks (default: the gcd of the periods, e.g. R-ROSACE's 5 ms base step); a
+    sample holds the value the model last produced at or before that instant.
+    With ``provenance``, every read is recorded as an :class:`ObservedRead`.
+    """
+    jobs_by_proc, channels = _build(sla, sea, implementations)
+    latest: dict[tuple[str, str], tuple[Value, int | None]] = {}
+    for m in sla.models:
+        for p in m.outputs:
+            latest[(m.name, p.name)] = (m.initial.get(p.name, DEFAULT_INITIAL), None)
+    base = 0
+    for p in sea.processors:
+        base = gcd(base, p.timestep)
+    period_gcd = 0
+    for m in sla.models:
+        period_gcd = gcd(period_gcd, m.period)
+    sample = sample_period or period_gcd or 1
+    run = Run(time_unit=sla.time_unit, sample_period=sample)
+    recorded = [tuple(r.split(".", 1)) for r in record]
+    for key in recorded:
+        if key not in latest:
+            msg = f"cannot record `{'.'.join(key)}`: no such output"
+            raise ValueError(msg)
+        run.traces[".".join(key)] = []
+    reads: list[ObservedRead] | None = [] if provenance else None
+    procs = [(p.timestep, jobs_by_proc[p.name]) for p in sea.processors]
+    t = 0
+    while t < duration:
+        for ts, jobs in procs:
+            if t % ts:
+                continue
+            # Step 2 of the LP loop: retrieve what other processors published
+            # with a timestamp <= t, before any model of this step runs.
+            for job in jobs:
+                for inp in job.inputs:
+                    if inp.remote:
+                        ch = channels[(job.name, inp.port)]
+                        while ch.pending and ch.pending[0][0] <= t:
+                            _, ch.value, ch.source = ch.pending.popleft()
+            for job in jobs:
+                if t < job.offset or (t - job.offset) % job.period:
+                    continue
+                values: dict[str, Value] = {}
+                for inp in job.inputs:
+                    src: int | None
+                    if inp.remote:
+                        ch = channels[(job.name, inp.port)]
+                        values[inp.port], src = ch.value, ch.source
+                    else:
+                        values[inp.port], src = latest[(inp.producer, inp.output)]
+                    if reads is not None:
+                        reads.append(ObservedRead(job.name, inp.port, t, src))
+                outputs = job.impl.step(t, values)
+                for port, chans in job.publishes.items():
+                    v = outputs[port]
+                    latest[(job.name, port)] = (v, t)
+                    for q in chans:
+                        q.append((t + ts, v, t))
+                for port, v in outputs.items():
+                    if port not in job.publishes:
+                        latest[(job.name, port)] = (v, t)
+        if t % sample == 0 and recorded:
+            run.times.append(t)
+            for key in recorded:
+                run.traces[".".join(key)].append(latest[key][0])
+        elif t % sample == 0:
+            run.times.append(t)
+        if on_step is not None:
+            on_step(t)
+        t += base
+    run.reads = reads
+    return run
+
+
+def _build(
+    sla: Sla, sea: Sea, implementations: Mapping[str, Implementation]
+) -> tuple[dict[str, list[_Job]], dict[tuple[str, str], _Channel]]:
+    channels: dict[tuple[str, str], _Channel] = {}
+    jobs_by_proc: dict[str, list[_Job]] = {}
+    job_of: dict[str, _Job] = {}
+    for proc in sea.processors:
+        jobs: list[_Job] = []
+        for name in proc.order:
+            m = sla.model(name)
+            inputs: list[_Input] = []
+            for df in sla.inputs_of(name):
+                remote = sea.processor_of(df.producer).name != proc.name
+                initial = sla.initial_value(df)
+                inputs.append(
+                    _Input(
+                        df.input,
+                        df.producer,
+                        df.output,
+                        remote,
+                        DEFAULT_INITIAL if initial is None else initial,
+                    )
+                )
+            job = _Job(name, m.period, m.offset, implementations[name], inputs, {})
+            jobs.append(job)
+            job_of[name] = job
+        jobs_by_proc[proc.name] = jobs
+    for m in sla.models:
+        job_of[m.name].publishes = {p.name: [] for p in m.outputs}
+    for df in sla.dataflows:
+        if sea.processor_of(df.producer).name == sea.processor_of(df.consumer).name:
+            continue
+        initial = sla.initial_value(df)
+        q: deque[tuple[int, Value, int]] = deque()
+        channels[(df.consumer, df.input)] = _Channel(
+            q, DEFAULT_INITIAL if initial is None else initial, None
+        )
+        job_of[df.producer].publishes[df.output].append(q)
+    return jobs_by_proc, channels

@@ -1,0 +1,283 @@
+"""The domain: an SLA (models, dataflows, constraints) and an SEA (processors).
+
+These are the validated forms of ``model.yaml`` and ``mapping.yaml``
+(``formalism.md`` sections 2 and 3). The loader is the only producer of these
+objects from text, and it guarantees their invariants: names are unique, every
+reference resolves, every input port is fed by at most one dataflow, every
+model is mapped exactly once, and every timestep divides the periods and
+offsets of its models. Analyses therefore never re-check them.
+
+All types are frozen; lookup tables are built once in ``__post_init__`` and are
+excluded from comparison.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from math import gcd
+from types import MappingProxyType
+from typing import Literal
+
+from sla_sea.source import Span
+
+#: A value a port holds before its producer first runs (``formalism.md`` 4).
+Value = float | int | bool | tuple[float, ...]
+
+TIME_UNITS: tuple[str, ...] = ("s", "ms", "us", "ns")
+
+
+@dataclass(frozen=True, slots=True)
+class Port:
+    """A named input or output of a model."""
+
+    name: str
+    span: Span | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Model:
+    """A simulation component: runs at ``offset + k * period`` for k = 0, 1, ..."""
+
+    name: str
+    period: int
+    offset: int = 0
+    inputs: tuple[Port, ...] = ()
+    outputs: tuple[Port, ...] = ()
+    #: Initial value of output ports, read by consumers before the first run.
+    initial: Mapping[str, Value] = field(default_factory=lambda: MappingProxyType({}))
+    cost: float | None = None
+    kind: str | None = None
+    description: str | None = None
+    span: Span | None = None
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.inputs)
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.outputs)
+
+    def runs_at(self, t: int) -> bool:
+        """Whether an instance of this model runs at logical time ``t``."""
+        return t >= self.offset and (t - self.offset) % self.period == 0
+
+
+@dataclass(frozen=True, slots=True)
+class Dataflow:
+    """``producer.output -> consumer.input``: one output port feeding one input port."""
+
+    producer: str
+    output: str
+    consumer: str
+    input: str
+    span: Span | None = None
+
+    @property
+    def label(self) -> str:
+        """The canonical text form, ``producer.port -> consumer.port``."""
+        return f"{self.producer}.{self.output} -> {self.consumer}.{self.input}"
+
+    def __str__(self) -> str:
+        return self.label
+
+
+@dataclass(frozen=True, slots=True)
+class Path:
+    """A sequence of dataflows, each feeding the producer of the next."""
+
+    hops: tuple[Dataflow, ...]
+    span: Span | None = None
+
+    def __post_init__(self) -> None:
+        if not self.hops:
+            msg = "a path has at least one dataflow"
+            raise ValueError(msg)
+
+    @property
+    def source(self) -> str:
+        return self.hops[0].producer
+
+    @property
+    def consumer(self) -> str:
+        return self.hops[-1].consumer
+
+    @property
+    def models(self) -> tuple[str, ...]:
+        return (self.hops[0].producer, *(h.consumer for h in self.hops))
+
+    @property
+    def label(self) -> str:
+        """``A -> B -> C``, with ports where a hop would otherwise be ambiguous."""
+        parts = [self.hops[0].producer]
+        for hop in self.hops:
+            parts.append(hop.consumer)
+        return " -> ".join(parts)
+
+    @property
+    def full_label(self) -> str:
+        """Every hop with its ports: ``A.t -> B.a, B.x -> C.b``."""
+        return ", ".join(h.label for h in self.hops)
+
+    def __str__(self) -> str:
+        return self.label
+
+
+@dataclass(frozen=True, slots=True)
+class LatencyConstraint:
+    """``min <= latency(path) <= max`` at every steady-state instance (formalism 2, 5)."""
+
+    name: str
+    path: Path
+    min: int | None = None
+    max: int | None = None
+    description: str | None = None
+    span: Span | None = None
+    kind: Literal["latency"] = "latency"
+
+
+@dataclass(frozen=True, slots=True)
+class CoincidenceConstraint:
+    """The paths ending at ``consumer`` carry data of one origin instant (formalism 6).
+
+    Either ``paths`` is given explicitly, or ``source`` names a model and the
+    group is every simple path from it to the consumer, optionally limited to
+    paths whose last hop enters one of the consumer's ``inputs``.
+    """
+
+    name: str
+    consumer: str
+    paths: tuple[Path, ...] = ()
+    source: str | None = None
+    inputs: tuple[str, ...] | None = None
+    tolerance: int = 0
+    description: str | None = None
+    span: Span | None = None
+    kind: Literal["coincidence"] = "coincidence"
+
+
+Constraint = LatencyConstraint | CoincidenceConstraint
+
+
+@dataclass(frozen=True, slots=True)
+class Sla:
+    """Simulation Logical Architecture: models, dataflows and constraints."""
+
+    name: str
+    time_unit: str
+    models: tuple[Model, ...]
+    dataflows: tuple[Dataflow, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    description: str | None = None
+    file: str = "<sla>"
+    span: Span | None = None
+    _by_name: Mapping[str, Model] = field(init=False, repr=False, compare=False)
+    _feeding: Mapping[tuple[str, str], Dataflow] = field(init=False, repr=False, compare=False)
+    _into: Mapping[str, tuple[Dataflow, ...]] = field(init=False, repr=False, compare=False)
+    _out_of: Mapping[str, tuple[Dataflow, ...]] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        into: dict[str, list[Dataflow]] = {m.name: [] for m in self.models}
+        out_of: dict[str, list[Dataflow]] = {m.name: [] for m in self.models}
+        for df in self.dataflows:
+            into.setdefault(df.consumer, []).append(df)
+            out_of.setdefault(df.producer, []).append(df)
+        object.__setattr__(self, "_by_name", {m.name: m for m in self.models})
+        object.__setattr__(self, "_feeding", {(d.consumer, d.input): d for d in self.dataflows})
+        object.__setattr__(self, "_into", {k: tuple(v) for k, v in into.items()})
+        object.__setattr__(self, "_out_of", {k: tuple(v) for k, v in out_of.items()})
+
+    def model(self, name: str) -> Model:
+        """The model called ``name``; ``KeyError`` if there is none."""
+        return self._by_name[name]
+
+    def has_model(self, name: str) -> bool:
+        return name in self._by_name
+
+    @property
+    def model_names(self) -> tuple[str, ...]:
+        return tuple(m.name for m in self.models)
+
+    def feeding(self, consumer: str, port: str) -> Dataflow | None:
+        """The dataflow that feeds ``consumer.port``, if any."""
+        return self._feeding.get((consumer, port))
+
+    def inputs_of(self, model: str) -> tuple[Dataflow, ...]:
+        """Dataflows entering ``model``, in declaration order."""
+        return self._into.get(model, ())
+
+    def outputs_of(self, model: str) -> tuple[Dataflow, ...]:
+        """Dataflows leaving ``model``, in declaration order."""
+        return self._out_of.get(model, ())
+
+    def initial_value(self, dataflow: Dataflow) -> Value | None:
+        """What ``dataflow``'s consumer reads before the producer's first run."""
+        return self.model(dataflow.producer).initial.get(dataflow.output)
+
+
+@dataclass(frozen=True, slots=True)
+class Processor:
+    """A logical processor (an HLA federate): runs ``order`` at every ``timestep``."""
+
+    name: str
+    order: tuple[str, ...]
+    timestep: int
+    #: Whether the timestep was written in the mapping (else: the gcd rule).
+    timestep_given: bool = False
+    span: Span | None = None
+    #: Where each model of ``order`` is written in the mapping file.
+    entry_spans: tuple[Span | None, ...] = ()
+
+    def entry_span(self, model: str) -> Span | None:
+        """Where ``model`` is listed in this processor's order, if known."""
+        try:
+            i = self.order.index(model)
+        except ValueError:
+            return None
+        return self.entry_spans[i] if i < len(self.entry_spans) else None
+
+
+@dataclass(frozen=True, slots=True)
+class Sea:
+    """Simulation Execution Architecture: models partitioned over ordered processors."""
+
+    name: str
+    processors: tuple[Processor, ...]
+    description: str | None = None
+    file: str = "<sea>"
+    span: Span | None = None
+    _placement: Mapping[str, tuple[Processor, int]] = field(
+        init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        placement = {
+            name: (proc, i) for proc in self.processors for i, name in enumerate(proc.order)
+        }
+        object.__setattr__(self, "_placement", placement)
+
+    def processor_of(self, model: str) -> Processor:
+        """The processor ``model`` runs on; ``KeyError`` if it is not mapped."""
+        return self._placement[model][0]
+
+    def position(self, model: str) -> int:
+        """0-based rank of ``model`` in its processor's order."""
+        return self._placement[model][1]
+
+    def processor(self, name: str) -> Processor:
+        for p in self.processors:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def is_mapped(self, model: str) -> bool:
+        return model in self._placement
+
+
+def default_timestep(periods_and_offsets: tuple[int, ...]) -> int:
+    """The paper's Listing 1 rule: the gcd of the periods and non-zero offsets."""
+    g = 0
+    for v in periods_and_offsets:
+        g = gcd(g, v)
+    return g if g > 0 else 1

@@ -1,0 +1,156 @@
+"""The report for people: violations first, rustc-style, then compact tables."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+
+from sla_sea.diagnostics import Diagnostic, Label
+from sla_sea.report import LatencyResult, Report
+
+
+class Style:
+    """ANSI colours, or none (``--no-color``, ``NO_COLOR``, not a terminal)."""
+
+    def __init__(self, *, color: bool) -> None:
+        self.color = color
+
+    def _wrap(self, code: str, text: str) -> str:
+        return f"\x1b[{code}m{text}\x1b[0m" if self.color else text
+
+    def error(self, text: str) -> str:
+        return self._wrap("1;31", text)
+
+    def warning(self, text: str) -> str:
+        return self._wrap("1;33", text)
+
+    def ok(self, text: str) -> str:
+        return self._wrap("1;32", text)
+
+    def bold(self, text: str) -> str:
+        return self._wrap("1", text)
+
+    def dim(self, text: str) -> str:
+        return self._wrap("2", text)
+
+    def blue(self, text: str) -> str:
+        return self._wrap("1;34", text)
+
+
+PLAIN = Style(color=False)
+
+
+def _snippet(label: Label, sources: Mapping[str, str], style: Style, width: int) -> list[str]:
+    text = sources.get(label.span.file)
+    if text is None:
+        return []
+    lines = text.splitlines()
+    n = label.span.line
+    if not 1 <= n <= len(lines):
+        return []
+    src = lines[n - 1].rstrip("\r")
+    col = max(label.span.column, 1)
+    if label.span.end_line == n and label.span.end_column > col:
+        length = label.span.end_column - col
+    else:
+        length = max(len(src) - col + 1, 1)
+    length = max(1, min(length, max(len(src) - col + 1, 1)))
+    gutter = " " * width
+    return [
+        f"{gutter} {style.blue('|')}",
+        f"{style.blue(str(n).rjust(width))} {style.blue('|')} {src}",
+        f"{gutter} {style.blue('|')} {' ' * (col - 1)}{'^' * length} {label.text}".rstrip(),
+    ]
+
+
+def render_diagnostic(d: Diagnostic, sources: Mapping[str, str], style: Style = PLAIN) -> str:
+    """One diagnostic: header, location, snippets, notes and help."""
+    sev = d.severity.value
+    head = style.error if sev == "error" else style.warning
+    lines = [f"{head(f'{sev}[{d.code}]')}{style.bold(': ' + d.message)}"]
+    labels = [lab for lab in (d.primary, *d.secondary) if lab is not None]
+    width = max((len(str(lab.span.line)) for lab in labels), default=1)
+    for i, lab in enumerate(labels):
+        arrow = "-->" if i == 0 else ":::"
+        lines.append(f"{' ' * width}{style.blue(arrow)} {lab.span}")
+        lines.extend(_snippet(lab, sources, style, width))
+    for note in d.notes:
+        lines.append(f"{' ' * width} {style.blue('=')} {style.bold('note')}: {note}")
+    if d.help:
+        lines.append(f"{' ' * width} {style.blue('=')} {style.bold('help')}: {d.help}")
+    return "\n".join(lines)
+
+
+def render_diagnostics(
+    diagnostics: Iterable[Diagnostic], sources: Mapping[str, str], style: Style = PLAIN
+) -> str:
+    return "\n\n".join(render_diagnostic(d, sources, style) for d in diagnostics)
+
+
+def _table(rows: list[list[str]], indent: str = "  ") -> list[str]:
+    if not rows:
+        return []
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    return [indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
+
+
+def summary_line(report: Report, style: Style = PLAIN) -> str:
+    """One line: the verdict for this mapping."""
+    n = len(report.constraints)
+    bad = len(report.violated)
+    name = f"{report.sla.name} on {report.sea.name}"
+    if report.ok:
+        return f"{style.ok('ok')}: {name}: {n} constraint{'s' * (n != 1)} hold"
+    errors = sum(1 for d in report.diagnostics if d.severity.value == "error")
+    what = f"{bad} of {n} constraints violated" if bad else f"{errors} analysis error(s)"
+    return f"{style.error('FAIL')}: {name}: {what}"
+
+
+def render_text(
+    report: Report,
+    sources: Mapping[str, str],
+    *,
+    style: Style = PLAIN,
+    tables: bool = True,
+) -> str:
+    """The full text report: summary, diagnostics, constraint and latency tables."""
+    out = [summary_line(report, style)]
+    if report.diagnostics:
+        out.append("")
+        out.append(render_diagnostics(report.diagnostics, sources, style))
+    if not tables:
+        return "\n".join(out) + "\n"
+    unit = report.sla.time_unit
+    out.append("")
+    out.append(style.bold(f"constraints (times in {unit}, counts per hyperperiod {report.hyperperiod})"))
+    rows = [["", "name", "kind", "figures"]]
+    for r in sorted(report.constraints, key=lambda r: r.ok):
+        mark = "ok" if r.ok else "FAIL"
+        if isinstance(r, LatencyResult):
+            c = r.constraint
+            bounds = " and ".join(
+                b for b in (f">= {c.min}" if c.min is not None else "", f"<= {c.max}" if c.max is not None else "") if b
+            )
+            fig = f"`{c.path.label}` latency {r.latency.min}..{r.latency.max} (required {bounds})"
+        else:
+            fig = (
+                f"at `{r.constraint.consumer}`: {r.violations}/{r.instances} instances violate, "
+                f"max origin spread {r.max_spread} over {len(r.paths)} paths"
+            )
+        rows.append([mark, r.constraint.name, r.constraint.kind, fig])
+    out.extend(_table(rows) if len(rows) > 1 else ["  (no constraints)"])
+    out.append("")
+    out.append(style.bold("dataflow latencies"))
+    drows = [["dataflow", "min", "max", "placement", "steady from"]]
+    for d in report.dataflows:
+        drows.append(
+            [d.dataflow.label, str(d.min), str(d.max), d.rule.placement.value, str(d.steady_from)]
+        )
+    out.extend(_table(drows))
+    if report.paths:
+        out.append("")
+        out.append(style.bold("path latencies"))
+        prows = [["path", "min", "max", "worst case"]]
+        for p in report.paths:
+            prows.append([p.path.label, str(p.min), str(p.max), str(p.witness_max)])
+        out.extend(_table(prows))
+    return "\n".join(out) + "\n"

@@ -1,0 +1,266 @@
+"""The result of a check: every figure, every verdict, every diagnostic.
+
+A :class:`Report` is frozen data with convenience views for notebooks and
+pipelines (``to_json``, ``to_records``, ``to_dataframe``, ``_repr_html_``).
+Its JSON form is a stable contract (``docs/cli.md``).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from sla_sea.coincidence import CoincidenceResult
+from sla_sea.diagnostics import Diagnostic, Severity
+from sla_sea.latency import DataflowLatency, PathLatency, Trace
+from sla_sea.model import LatencyConstraint, Sea, Sla
+
+if TYPE_CHECKING:
+    from sla_sea.timeline import Timeline
+
+
+@dataclass(frozen=True, slots=True)
+class LatencyResult:
+    """Verdict of one latency constraint over one steady-state window."""
+
+    constraint: LatencyConstraint
+    latency: PathLatency
+    ok: bool
+    #: Violating and examined consumer instances per hyperperiod ``H``.
+    violations: int
+    instances: int
+    first: Trace | None
+
+
+ConstraintResult = LatencyResult | CoincidenceResult
+
+
+def diagnostic_to_dict(d: Diagnostic) -> dict[str, Any]:
+    """The JSON form of a diagnostic (1-based line and column)."""
+    out: dict[str, Any] = {
+        "severity": d.severity.value,
+        "code": d.code,
+        "message": d.message,
+        "file": d.span.file if d.span else None,
+        "line": d.span.line if d.span else None,
+        "column": d.span.column if d.span else None,
+    }
+    if d.span:
+        out["end_line"] = d.span.end_line
+        out["end_column"] = d.span.end_column
+    if d.secondary:
+        out["related"] = [
+            {
+                "file": lab.span.file,
+                "line": lab.span.line,
+                "column": lab.span.column,
+                "message": lab.text,
+            }
+            for lab in d.secondary
+        ]
+    if d.notes:
+        out["notes"] = list(d.notes)
+    if d.help:
+        out["help"] = d.help
+    return out
+
+
+def _trace_dict(t: Trace | None) -> dict[str, Any] | None:
+    if t is None:
+        return None
+    return {
+        "path": t.path.label,
+        "latency": t.latency,
+        "instances": [{"model": i.model, "time": i.time} for i in t.instances],
+    }
+
+
+def constraint_to_dict(r: ConstraintResult) -> dict[str, Any]:
+    """The JSON form of one constraint's verdict."""
+    c = r.constraint
+    out: dict[str, Any] = {
+        "name": c.name,
+        "kind": c.kind,
+        "ok": r.ok,
+        "violations": r.violations,
+        "instances": r.instances,
+    }
+    if c.span:
+        out["file"] = c.span.file
+        out["line"] = c.span.line
+    if isinstance(r, LatencyResult):
+        out.update(
+            path=r.latency.path.label,
+            min=r.latency.min,
+            max=r.latency.max,
+            bound_min=r.constraint.min,
+            bound_max=r.constraint.max,
+            witness_min=_trace_dict(r.latency.witness_min),
+            witness_max=_trace_dict(r.latency.witness_max),
+            first_violation=_trace_dict(r.first),
+        )
+    else:
+        out.update(
+            consumer=r.constraint.consumer,
+            paths=[p.label for p in r.paths],
+            tolerance=r.constraint.tolerance,
+            max_spread=r.max_spread,
+            steady_from=r.steady_from,
+        )
+        if r.first is not None:
+            f = r.first
+            out["first_violation"] = {
+                "time": f.consumer.time,
+                "spread": f.spread,
+                "origins": [
+                    {
+                        "path": t.path.label,
+                        "origin": {"model": t.origin.model, "time": t.origin.time},
+                        "trace": _trace_dict(t),
+                    }
+                    for t in f.traces
+                ],
+                "divergence": None
+                if f.divergence is None
+                else {
+                    "dataflow": f.divergence.dataflow.label,
+                    "delay": f.divergence.delay,
+                    "placement": f.divergence.placement.value,
+                },
+            }
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class Report:
+    """Everything ``sla-check`` found for one SLA under one SEA."""
+
+    sla: Sla
+    sea: Sea
+    hyperperiod: int
+    dataflows: tuple[DataflowLatency, ...]
+    paths: tuple[PathLatency, ...]
+    constraints: tuple[ConstraintResult, ...]
+    diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def ok(self) -> bool:
+        """True when every constraint holds and no analysis failed."""
+        return all(r.ok for r in self.constraints) and not any(
+            d.severity is Severity.ERROR for d in self.diagnostics
+        )
+
+    @property
+    def violated(self) -> tuple[ConstraintResult, ...]:
+        return tuple(r for r in self.constraints if not r.ok)
+
+    @property
+    def timeline(self) -> Timeline:
+        """The predicted execution (lazy: built on first use)."""
+        from sla_sea.timeline import Timeline  # noqa: PLC0415 - avoid an import cycle
+
+        return Timeline(self.sla, self.sea, report=self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The stable JSON structure (``docs/cli.md``)."""
+        return {
+            "ok": self.ok,
+            "sla": self.sla.name,
+            "sea": self.sea.name,
+            "time_unit": self.sla.time_unit,
+            "hyperperiod": self.hyperperiod,
+            "dataflows": [
+                {
+                    "dataflow": d.dataflow.label,
+                    "min": d.min,
+                    "max": d.max,
+                    "placement": d.rule.placement.value,
+                    "steady_from": d.steady_from,
+                    "warmup_instances": d.warmup_instances,
+                }
+                for d in self.dataflows
+            ],
+            "paths": [
+                {
+                    "path": p.path.label,
+                    "dataflows": [h.label for h in p.path.hops],
+                    "min": p.min,
+                    "max": p.max,
+                    "steady_from": p.steady_from,
+                    "witness_min": _trace_dict(p.witness_min),
+                    "witness_max": _trace_dict(p.witness_max),
+                }
+                for p in self.paths
+            ],
+            "constraints": [constraint_to_dict(r) for r in self.constraints],
+            "diagnostics": [diagnostic_to_dict(d) for d in self.diagnostics],
+        }
+
+    def to_json(self, *, indent: int | None = 2) -> str:
+        return json.dumps(self.to_dict(), indent=indent)
+
+    def to_records(self, what: str = "dataflows") -> list[dict[str, Any]]:
+        """Flat rows (``dataflows``, ``paths`` or ``constraints``) for tables."""
+        d = self.to_dict()
+        if what not in ("dataflows", "paths", "constraints"):
+            msg = f"unknown table `{what}`: use dataflows, paths or constraints"
+            raise ValueError(msg)
+        rows: list[dict[str, Any]] = []
+        for row in d[what]:
+            rows.append({k: v for k, v in row.items() if not isinstance(v, dict | list)})
+        return rows
+
+    def to_dataframe(self, what: str = "dataflows") -> Any:
+        """A pandas DataFrame of :meth:`to_records` (pandas is optional)."""
+        try:
+            import pandas as pd  # noqa: PLC0415 - optional dependency
+        except ImportError as exc:
+            msg = "to_dataframe needs pandas: pip install pandas (or use to_records())"
+            raise ImportError(msg) from exc
+        return pd.DataFrame(self.to_records(what))
+
+    def _repr_html_(self) -> str:
+        e = html.escape
+        verdict = "all constraints hold" if self.ok else f"{len(self.violated)} violated"
+        color = "#1a7f37" if self.ok else "#cf222e"
+        parts = [
+            f"<div><h3 style='color:{color}'>{e(self.sla.name)} on {e(self.sea.name)}: "
+            f"{e(verdict)}</h3>"
+        ]
+        errors = [d for d in self.diagnostics]
+        if errors:
+            parts.append("<ul>")
+            for d in errors:
+                where = f" <code>{e(str(d.span))}</code>" if d.span else ""
+                notes = "".join(f"<li>{e(n)}</li>" for n in d.notes)
+                help_ = f"<br><b>help:</b> {e(d.help)}" if d.help else ""
+                parts.append(
+                    f"<li><b>{e(d.severity.value)}[{e(d.code)}]</b>: {e(d.message)}{where}"
+                    f"<ul>{notes}</ul>{help_}</li>"
+                )
+            parts.append("</ul>")
+        parts.append("<table><tr><th>constraint</th><th>kind</th><th>ok</th><th>figures</th></tr>")
+        for r in sorted(self.constraints, key=lambda r: r.ok):
+            if isinstance(r, LatencyResult):
+                fig = f"latency {r.latency.min}..{r.latency.max}"
+            else:
+                fig = f"{r.violations}/{r.instances} instances violate, spread {r.max_spread}"
+            mark = "&#10004;" if r.ok else "&#10008;"
+            parts.append(
+                f"<tr><td>{e(r.constraint.name)}</td><td>{r.constraint.kind}</td>"
+                f"<td>{mark}</td><td>{e(fig)}</td></tr>"
+            )
+        parts.append("</table>")
+        parts.append(
+            "<details><summary>dataflow latencies</summary><table>"
+            "<tr><th>dataflow</th><th>min</th><th>max</th><th>placement</th></tr>"
+        )
+        for d in self.dataflows:
+            parts.append(
+                f"<tr><td>{e(d.dataflow.label)}</td><td>{d.min}</td><td>{d.max}</td>"
+                f"<td>{d.rule.placement.value}</td></tr>"
+            )
+        parts.append("</table></details></div>")
+        return "".join(parts)

@@ -1,0 +1,157 @@
+"""The read rule: which producer instance a consumer instance reads (formalism 4).
+
+Everything here is integer arithmetic on periods, offsets and timesteps, so it
+costs the same whatever the hyperperiod. A consumer instance at ``t`` reading a
+dataflow from ``m`` gets the latest instance ``t_m = o_m + k*T_m`` (k >= 0) with
+``t_m <= t - d``, where the *delay* ``d`` depends only on the placement:
+
+=================================================  =======================
+placement                                          ``d``
+=================================================  =======================
+same processor, producer earlier in the order      0
+same processor, producer later (or the consumer)   the processor's timestep
+different processors                               the producer processor's
+                                                   timestep (the lookahead)
+=================================================  =======================
+
+On one processor every instant of its models is a multiple of its timestep, so
+``t_m < t`` (the formalism's wording) and ``t_m <= t - ts`` select the same
+instance; writing it with ``ts`` lets one formula serve all three rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+from math import gcd, lcm
+
+from sla_sea.model import Dataflow, Sea, Sla
+
+
+class Placement(str, Enum):
+    """Where a dataflow's producer runs relative to its consumer."""
+
+    BEFORE = "before"  # same processor, earlier in the order: shared memory, same step
+    AFTER = "after"  # same processor, later in the order (or itself): previous step
+    REMOTE = "remote"  # another processor: published at t + ts, one timestep late
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True, slots=True)
+class ReadRule:
+    """How ``dataflow``'s consumer reads its producer under a given SEA."""
+
+    dataflow: Dataflow
+    placement: Placement
+    delay: int
+    producer_period: int
+    producer_offset: int
+    consumer_period: int
+    consumer_offset: int
+
+    def read(self, t: int) -> int | None:
+        """The producer instant read by the consumer instance at ``t``; None: initial value."""
+        x = t - self.delay - self.producer_offset
+        if x < 0:
+            return None
+        return self.producer_offset + (x // self.producer_period) * self.producer_period
+
+    def first_defined(self, earliest_producer: int | None = None) -> int:
+        """The first consumer instant whose read is a producer instance >= ``earliest_producer``.
+
+        With ``earliest_producer`` None, any producer instance will do: this is
+        the end of the dataflow's warm-up (formalism 4, "initial value").
+        """
+        floor = self.producer_offset if earliest_producer is None else earliest_producer
+        return first_instance_at_or_after(
+            self.consumer_offset, self.consumer_period, floor + self.delay
+        )
+
+    @property
+    def latency_min(self) -> int:
+        """Smallest ``t - t_m`` over steady-state consumer instances (closed form)."""
+        c = self.consumer_offset - self.delay - self.producer_offset
+        g = gcd(self.consumer_period, self.producer_period)
+        return self.delay + c % g
+
+    @property
+    def latency_max(self) -> int:
+        """Largest ``t - t_m`` over steady-state consumer instances (closed form)."""
+        g = gcd(self.consumer_period, self.producer_period)
+        return self.latency_min + self.producer_period - g
+
+    def instance_with_latency(self, latency: int, not_before: int) -> int | None:
+        """The first consumer instant ``>= not_before`` whose read has this latency.
+
+        The latency at consumer instance ``o_n + j*T_n`` is
+        ``d + ((c + j*T_n) mod T_m)`` with ``c = o_n - d - o_m``; solving the
+        congruence for ``j`` gives the witness without enumerating instances.
+        """
+        r = latency - self.delay
+        tn, tm = self.consumer_period, self.producer_period
+        c = self.consumer_offset - self.delay - self.producer_offset
+        g = gcd(tn, tm)
+        if not 0 <= r < tm or (r - c) % g:
+            return None
+        mod = tm // g
+        j = ((r - c) // g * pow(tn // g, -1, mod)) % mod if mod > 1 else 0
+        first = first_instance_at_or_after(self.consumer_offset, tn, not_before)
+        j_first = (first - self.consumer_offset) // tn
+        j += ((j_first - j + mod - 1) // mod) * mod if j < j_first else 0
+        return self.consumer_offset + j * tn
+
+
+def first_instance_at_or_after(offset: int, period: int, t: int) -> int:
+    """The first ``offset + k*period`` (k >= 0) that is ``>= t``."""
+    if t <= offset:
+        return offset
+    return offset + -(-(t - offset) // period) * period
+
+
+def placement(sea: Sea, dataflow: Dataflow) -> Placement:
+    """Where the producer runs relative to the consumer (formalism 4's table)."""
+    prod = sea.processor_of(dataflow.producer)
+    cons = sea.processor_of(dataflow.consumer)
+    if prod.name != cons.name:
+        return Placement.REMOTE
+    if sea.position(dataflow.producer) < sea.position(dataflow.consumer):
+        return Placement.BEFORE
+    return Placement.AFTER
+
+
+def read_rule(sla: Sla, sea: Sea, dataflow: Dataflow) -> ReadRule:
+    """The read rule of ``dataflow`` under ``sea``."""
+    where = placement(sea, dataflow)
+    delay = 0 if where is Placement.BEFORE else sea.processor_of(dataflow.producer).timestep
+    prod = sla.model(dataflow.producer)
+    cons = sla.model(dataflow.consumer)
+    return ReadRule(
+        dataflow=dataflow,
+        placement=where,
+        delay=delay,
+        producer_period=prod.period,
+        producer_offset=prod.offset,
+        consumer_period=cons.period,
+        consumer_offset=cons.offset,
+    )
+
+
+def hyperperiod(sla: Sla, sea: Sea | None = None) -> int:
+    """``H``: the lcm of every period and every timestep (formalism 1)."""
+    h = 1
+    for m in sla.models:
+        h = lcm(h, m.period)
+    if sea is not None:
+        for p in sea.processors:
+            h = lcm(h, p.timestep)
+    return h
+
+
+def periods_lcm(sla: Sla, models: tuple[str, ...] | list[str] | set[str]) -> int:
+    """The lcm of the periods of the named models: the period of their joint pattern."""
+    h = 1
+    for name in models:
+        h = lcm(h, sla.model(name).period)
+    return h
