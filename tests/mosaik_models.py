@@ -23,7 +23,7 @@ class Digest:
         for v in inputs.values():
             s += float(v) if not isinstance(v, tuple) else float(sum(v))
         out = float(t) + (s % 997.0) / 1000.0
-        return {p: out for p in self.outputs}
+        return dict.fromkeys(self.outputs, out)
 
 
 def build(sla: Sla, *, scenario: int | None = None) -> dict[str, Implementation]:

@@ -5,6 +5,7 @@ An interrupted run leaves the previous file intact, never a half-written one.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 from pathlib import Path as FsPath
@@ -21,7 +22,7 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         AtomicWriteError: the directory is missing or not writable, or the write fails.
     """
     target = FsPath(path)
-    directory = target.parent if str(target.parent) else FsPath(".")
+    directory = target.parent if str(target.parent) else FsPath()
     payload = data.encode("utf-8") if isinstance(data, str) else data
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
@@ -42,15 +43,12 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
             os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except OSError as exc:
-        try:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        except OSError:
-            pass
         msg = f"cannot write `{target}`: {exc.strerror or exc}"
         raise AtomicWriteError(msg) from exc
     except BaseException:
-        try:
+        # Interrupted (e.g. Ctrl-C): the old file stays, the temporary goes.
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        except OSError:
-            pass
         raise

@@ -160,7 +160,9 @@ def _unique_paths(paths: list[PathLatency]) -> tuple[PathLatency, ...]:
     return tuple(out)
 
 
-def iter_diagnostics(sla: Sla, sea: Sea, *, options: CheckOptions | None = None) -> Iterator[Diagnostic]:
+def iter_diagnostics(
+    sla: Sla, sea: Sea, *, options: CheckOptions | None = None
+) -> Iterator[Diagnostic]:
     """Every violation and analysis problem, sorted by position."""
     yield from check(sla, sea, options=options).diagnostics
 
@@ -328,4 +330,3 @@ def _explain_coincidence(sla: Sla, sea: Sea, r: CoincidenceResult) -> Diagnostic
             else "reorder the models inside a processor, or move a model to another processor"
         ),
     )
-

@@ -128,14 +128,17 @@ def simulate(
         for p in m.outputs:
             latest[(m.name, p.name)] = (m.initial.get(p.name, DEFAULT_INITIAL), None)
     base = 0
-    for p in sea.processors:
-        base = gcd(base, p.timestep)
+    for proc in sea.processors:
+        base = gcd(base, proc.timestep)
     period_gcd = 0
     for m in sla.models:
         period_gcd = gcd(period_gcd, m.period)
     sample = sample_period or period_gcd or 1
     run = Run(time_unit=sla.time_unit, sample_period=sample)
-    recorded = [tuple(r.split(".", 1)) for r in record]
+    recorded: list[tuple[str, str]] = []
+    for r in record:
+        model, _, port = r.partition(".")
+        recorded.append((model, port))
     for key in recorded:
         if key not in latest:
             msg = f"cannot record `{'.'.join(key)}`: no such output"

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from itertools import pairwise
 
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
 from sla_sea.model import Dataflow, Path, Sea, Sla
@@ -63,7 +64,7 @@ class Trace:
     @property
     def delays(self) -> tuple[int, ...]:
         ts = [i.time for i in self.instances]
-        return tuple(b - a for a, b in zip(ts, ts[1:], strict=False))
+        return tuple(b - a for a, b in pairwise(ts))
 
     def __str__(self) -> str:
         return " -> ".join(str(i) for i in self.instances)

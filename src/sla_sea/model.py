@@ -247,9 +247,7 @@ class Sea:
     description: str | None = None
     file: str = "<sea>"
     span: Span | None = None
-    _placement: Mapping[str, tuple[Processor, int]] = field(
-        init=False, repr=False, compare=False
-    )
+    _placement: Mapping[str, tuple[Processor, int]] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         placement = {

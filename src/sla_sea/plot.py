@@ -22,6 +22,7 @@ from __future__ import annotations
 import io
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from math import gcd
 from typing import TYPE_CHECKING, Any
 
@@ -80,8 +81,7 @@ class _Layout:
 
 
 def _traces_edges(trace: Trace) -> tuple[tuple[Instance, Instance], ...]:
-    ins = trace.instances
-    return tuple(zip(ins, ins[1:], strict=False))
+    return tuple(pairwise(trace.instances))
 
 
 def _violation_highlights(r: CoincidenceResult, colors: Iterable[str]) -> list[Highlight]:
@@ -112,7 +112,7 @@ def _violation_highlights(r: CoincidenceResult, colors: Iterable[str]) -> list[H
 
 
 def _path_highlight(
-    timeline: Timeline, path: Path, color: str, start: int, stop: int, label: str | None = None
+    timeline: Timeline, path: Path, color: str, *, start: int, stop: int, label: str | None = None
 ) -> Highlight:
     edges: list[tuple[Instance, Instance]] = []
     for job in timeline.jobs(start, stop):
@@ -174,7 +174,9 @@ def _window(
     return 0, min(timeline.hyperperiod, MAX_COLUMNS * base)
 
 
-def _layout(timeline: Timeline, start: int, stop: int) -> tuple[_Layout, dict[tuple[str, int], int]]:
+def _layout(
+    timeline: Timeline, start: int, stop: int
+) -> tuple[_Layout, dict[tuple[str, int], int]]:
     base = _base(timeline)
     steps = list(timeline.steps(start, stop))
     if not steps:
@@ -241,7 +243,8 @@ def plot_timeline(
         elif isinstance(r, LatencyResult) and r.first is not None:
             bold.append(
                 Highlight(
-                    f"{name}: {r.first.path.label} — latency {r.first.latency} at {r.first.consumer}",
+                    f"{name}: {r.first.path.label} — latency {r.first.latency} "
+                    f"at {r.first.consumer}",
                     next(colors),
                     _traces_edges(r.first),
                     bold=True,
@@ -263,7 +266,8 @@ def plot_timeline(
         msg = f"empty window: --from {start} is not before --to {stop}"
         raise PlotError(msg)
     highlights = bold + [
-        _path_highlight(timeline, p, next(colors), start, stop, label) for p, label in lazy_paths
+        _path_highlight(timeline, p, next(colors), start=start, stop=stop, label=label)
+        for p, label in lazy_paths
     ]
     layout, step_ts = _layout(timeline, start, stop)
 
@@ -285,18 +289,27 @@ def plot_timeline(
     ax.set_ylim(y_bottom, y_top)
     # Data units per inch, so that arcs and offsets can be set in inches.
     x_per_in = (layout.end + 0.2) / (width_in * (1 - 1.5 / width_in))
-    y_per_in = (y_top - y_bottom) / plot_h_in
-    box_h = box_h_in * y_per_in
-    _draw_steps(ax, timeline, layout, step_ts, box_h)
-    _draw_boxes(ax, timeline, layout, start, stop, box_h, focus, 0 if longest <= 3 else 90)
-    handles = _draw_arrows(ax, layout, highlights, box_h, x_per_in, y_per_in)
+    box_h = box_h_in * (y_top - y_bottom) / plot_h_in
+    _draw_steps(ax, layout, step_ts, box_h)
+    _draw_boxes(
+        ax,
+        timeline=timeline,
+        layout=layout,
+        start=start,
+        stop=stop,
+        box_h=box_h,
+        focus=focus,
+        rotation=0 if longest <= 3 else 90,
+    )
+    handles = _draw_arrows(ax, layout, highlights, box_h=box_h, x_per_in=x_per_in)
 
-    from matplotlib.lines import Line2D  # noqa: PLC0415
     from matplotlib.patches import Patch  # noqa: PLC0415
 
     handles += [
         Patch(facecolor="#F2F2F2", edgecolor="#9A9A9A", label="one processor step (its timestep)"),
-        Patch(facecolor="#FFFFFF", edgecolor=VIOLATION, linewidth=2, label="first violating instance"),
+        Patch(
+            facecolor="#FFFFFF", edgecolor=VIOLATION, linewidth=2, label="first violating instance"
+        ),
     ]
     if not focus:
         handles.pop()
@@ -315,7 +328,8 @@ def plot_timeline(
     for side in ("top", "right", "left"):
         ax.spines[side].set_visible(False)
     ax.set_title(
-        title or f"{timeline.sla.name} on {timeline.sea.name}: predicted execution [{start}, {stop})",
+        title
+        or f"{timeline.sla.name} on {timeline.sea.name}: predicted execution [{start}, {stop})",
         fontsize=11,
         loc="left",
     )
@@ -327,12 +341,11 @@ def plot_timeline(
         frameon=False,
         ncol=1,
     )
-    del Line2D
     return fig
 
 
 def _draw_steps(
-    ax: Any, timeline: Timeline, layout: _Layout, step_ts: dict[tuple[str, int], int], box_h: float
+    ax: Any, layout: _Layout, step_ts: dict[tuple[str, int], int], box_h: float
 ) -> None:
     from matplotlib.patches import Rectangle  # noqa: PLC0415
 
@@ -353,11 +366,11 @@ def _draw_steps(
                 zorder=0,
             )
         )
-    del timeline
 
 
 def _draw_boxes(
     ax: Any,
+    *,
     timeline: Timeline,
     layout: _Layout,
     start: int,
@@ -401,9 +414,9 @@ def _draw_arrows(
     ax: Any,
     layout: _Layout,
     highlights: Sequence[Highlight],
+    *,
     box_h: float,
     x_per_in: float,
-    y_per_in: float,
 ) -> list[Any]:
     from matplotlib.lines import Line2D  # noqa: PLC0415
     from matplotlib.patches import FancyArrowPatch  # noqa: PLC0415
@@ -458,7 +471,6 @@ def _draw_arrows(
             drawn += 1
         if drawn:
             handles.append(Line2D([], [], color=h.color, linewidth=width, label=h.label))
-    del y_per_in
     return handles
 
 
@@ -468,9 +480,8 @@ def render_timeline(timeline: Timeline, fmt: str = "png", **kwargs: Any) -> byte
         msg = f"unknown picture format `{fmt}`: use png or svg"
         raise PlotError(msg)
     fig = plot_timeline(timeline, **kwargs)
-    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
-
     from matplotlib import rc_context  # noqa: PLC0415
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
 
     FigureCanvasAgg(fig)
     buf = io.BytesIO()

@@ -229,7 +229,7 @@ class Report:
             f"<div><h3 style='color:{color}'>{e(self.sla.name)} on {e(self.sea.name)}: "
             f"{e(verdict)}</h3>"
         ]
-        errors = [d for d in self.diagnostics]
+        errors = list(self.diagnostics)
         if errors:
             parts.append("<ul>")
             for d in errors:
@@ -257,10 +257,10 @@ class Report:
             "<details><summary>dataflow latencies</summary><table>"
             "<tr><th>dataflow</th><th>min</th><th>max</th><th>placement</th></tr>"
         )
-        for d in self.dataflows:
+        for lat in self.dataflows:
             parts.append(
-                f"<tr><td>{e(d.dataflow.label)}</td><td>{d.min}</td><td>{d.max}</td>"
-                f"<td>{d.rule.placement.value}</td></tr>"
+                f"<tr><td>{e(lat.dataflow.label)}</td><td>{lat.min}</td><td>{lat.max}</td>"
+                f"<td>{lat.rule.placement.value}</td></tr>"
             )
         parts.append("</table></details></div>")
         return "".join(parts)

@@ -19,8 +19,9 @@ them (YAML 1.1 implicit types), except that timestamps stay strings.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Final, Literal, Protocol
+from typing import Any, Final, Literal, Protocol
 
 import yaml
 from yaml.constructor import ConstructorError, SafeConstructor
@@ -62,7 +63,7 @@ def _resolve(text: str, plain: bool) -> str:
         return "str"
     for tag, regexp in (*_IMPLICIT.get(text[:1], ()), *_WILDCARD):
         if regexp.match(text):
-            return tag
+            return str(tag)
     return "str"
 
 
@@ -402,7 +403,13 @@ class _Builder:
             raise self._too_deep(span)
         self._add(node)
 
-    def start(self, event: yaml.CollectionStartEvent, *, is_map: bool) -> None:
+    def start_map(self, event: yaml.MappingStartEvent) -> None:
+        self._start(event, is_map=True)
+
+    def start_seq(self, event: yaml.SequenceStartEvent) -> None:
+        self._start(event, is_map=False)
+
+    def _start(self, event: yaml.CollectionStartEvent, *, is_map: bool) -> None:
         span = _mark_span(self.file, event.start_mark, event.end_mark)
         if len(self.stack) + 1 > self.max_depth:
             raise self._too_deep(span)
@@ -584,19 +591,23 @@ def parse_document(text: str, file: str, *, max_nodes: int, max_depth: int) -> D
     ``None`` when the stream holds no document or cannot be read at all.
     """
     builder = _Builder(file, max_nodes, max_depth)
+    # Dispatch on the exact event class: an isinstance chain costs a measurable
+    # share of the load time of a large model.
+    handlers: dict[type[yaml.Event], Callable[[Any], None]] = {
+        yaml.ScalarEvent: builder.scalar,
+        yaml.MappingStartEvent: builder.start_map,
+        yaml.SequenceStartEvent: builder.start_seq,
+        yaml.MappingEndEvent: builder.end,
+        yaml.SequenceEndEvent: builder.end,
+        yaml.AliasEvent: builder.alias,
+    }
     documents = 0
+    parser = _Parser(text)
     try:
-        for event in yaml.parse(text, Loader=_Parser):
-            if isinstance(event, yaml.ScalarEvent):
-                builder.scalar(event)
-            elif isinstance(event, yaml.MappingStartEvent):
-                builder.start(event, is_map=True)
-            elif isinstance(event, yaml.SequenceStartEvent):
-                builder.start(event, is_map=False)
-            elif isinstance(event, yaml.MappingEndEvent | yaml.SequenceEndEvent):
-                builder.end(event)
-            elif isinstance(event, yaml.AliasEvent):
-                builder.alias(event)
+        while (event := parser.get_event()) is not None:
+            handler = handlers.get(type(event))
+            if handler is not None:
+                handler(event)
             elif isinstance(event, yaml.DocumentStartEvent):
                 documents += 1
                 if documents > 1:
@@ -616,4 +627,6 @@ def parse_document(text: str, file: str, *, max_nodes: int, max_depth: int) -> D
     except yaml.YAMLError as error:
         diagnostics = (*builder.diagnostics, _yaml_error(error, text, file))
         return Document(None, diagnostics, builder.uses_aliases)
+    finally:
+        parser.dispose()
     return Document(builder.root, tuple(builder.diagnostics), builder.uses_aliases)

@@ -557,6 +557,11 @@ def build_problem(
         lmax = milp.var("max_load", binary=False, upper=total_load)
         for p in processors:
             milp.add({lmax: 1.0, **{x[(m, p)]: -loads[m] for m in models if loads[m]}}, 0, None, f"max_load>=load[{p}]")
+    # Last tie-break: keep pairs in the SLA's declaration order where it costs nothing.
+    tertiary = (1e-9 if opts.objective == "balance" else 0.1) / (len(order) + 1.0)
+    for r in order.values():
+        milp.cost({r: -tertiary})
+        milp.constant += tertiary
     if opts.objective == "traffic":
         milp.cost(traffic)
         milp.constant += n_remote

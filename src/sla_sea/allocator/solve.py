@@ -9,6 +9,7 @@ imported here only, on demand, so that checking never pays for it.
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -85,6 +86,31 @@ class AllocationResult:
         return self.sea is not None
 
 
+_BANNER_DONE: list[bool] = []
+
+
+def _swallow_highs_banner() -> None:
+    # HiGHS prints its banner to the C-level stdout the first time a solver
+    # object is built in a process, before any option can turn output off
+    # (cvxpy builds one to read `inf`); build that first one with fd 1 muted.
+    if _BANNER_DONE:
+        return
+    _BANNER_DONE.append(True)
+    import os  # noqa: PLC0415
+
+    import highspy  # noqa: PLC0415
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:  # noqa: PTH123 - a file descriptor is needed
+            os.dup2(null.fileno(), 1)
+            highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpOutcome:
     """Run HiGHS on ``milp`` through cvxpy (``solver=cp.HIGHS``, named explicitly).
 
@@ -99,6 +125,10 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
         raise AllocationError(MISSING_SUPPORT_MESSAGE) from exc
     if "HIGHS" not in cp.installed_solvers():
         raise AllocationError(MISSING_SUPPORT_MESSAGE)
+    try:
+        _swallow_highs_banner()
+    except OSError:
+        pass  # no usable stdout descriptor (e.g. captured): the banner is harmless
     n = len(milp.names)
     rows_i: list[int] = []
     cols: list[int] = []
@@ -116,23 +146,42 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
     a_mat = sp.csr_matrix((vals, (rows_i, cols)), shape=(m, n))
     lo_a = np.array(lo)
     hi_a = np.array(hi)
-    bools = [(i,) for i in range(n) if milp.binary[i]]
-    x = cp.Variable(n, boolean=bools) if bools else cp.Variable(n)
-    cons: list[Any] = [x >= np.array(milp.lower), x <= np.array(milp.upper)]
+    # Two variables (binary, continuous) rather than index lists: simpler for cvxpy.
+    bidx = np.array([i for i in range(n) if milp.binary[i]], dtype=int)
+    cidx = np.array([i for i in range(n) if not milp.binary[i]], dtype=int)
+    lower = np.array(milp.lower)
+    upper = np.array(milp.upper)
+    parts: list[Any] = []
+    cons: list[Any] = []
+    xb = cp.Variable(len(bidx), boolean=True) if len(bidx) else None
+    xc = cp.Variable(len(cidx)) if len(cidx) else None
+    if xb is not None:
+        parts.append((a_mat[:, bidx], xb, bidx))
+        fixed0 = upper[bidx] < 0.5
+        if fixed0.any():
+            cons.append(xb[np.flatnonzero(fixed0)] == 0)
+    if xc is not None:
+        parts.append((a_mat[:, cidx], xc, cidx))
+        cons.extend([xc >= lower[cidx], xc <= upper[cidx]])
+
+    def lhs(mask: Any) -> Any:
+        return sum(a[mask] @ v for a, v, _ in parts)
+
     eq = np.isfinite(lo_a) & np.isfinite(hi_a) & (lo_a == hi_a)
     up = np.isfinite(hi_a) & ~eq
     down = np.isfinite(lo_a) & ~eq
     if eq.any():
-        cons.append(a_mat[eq] @ x == hi_a[eq])
+        cons.append(lhs(eq) == hi_a[eq])
     if up.any():
-        cons.append(a_mat[up] @ x <= hi_a[up])
+        cons.append(lhs(up) <= hi_a[up])
     if down.any():
-        cons.append(a_mat[down] @ x >= lo_a[down])
+        cons.append(lhs(down) >= lo_a[down])
     c = np.zeros(n)
     for k, v in milp.objective.items():
         c[k] = v
-    prob = cp.Problem(cp.Minimize(c @ x), cons)
-    opts: dict[str, Any] = {"mip_rel_gap": mip_gap}
+    prob = cp.Problem(cp.Minimize(sum(c[ix] @ v for _, v, ix in parts)), cons)
+    # output_flag: HiGHS prints a banner even when cvxpy asks for no log.
+    opts: dict[str, Any] = {"mip_rel_gap": mip_gap, "output_flag": False}
     if time_limit is not None:
         opts["time_limit"] = max(float(time_limit), 0.01)
     start = time.perf_counter()
@@ -146,7 +195,7 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
     info = prob.solver_stats.extra_stats if prob.solver_stats else None
     gap = getattr(info, "mip_gap", None)
     status = str(prob.status)
-    has_solution = x.value is not None and status in (
+    has_solution = all(v.value is not None for _, v, _ in parts) and status in (
         cp.OPTIMAL,
         cp.OPTIMAL_INACCURATE,
         cp.USER_LIMIT,
@@ -156,7 +205,10 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
         has_solution = getattr(info, "primal_solution_status", 2) == 2
     if not has_solution:
         return MilpOutcome(status, None, None, None, seconds)
-    values = tuple(float(v) for v in np.asarray(x.value).ravel())
+    full = np.zeros(n)
+    for _, v, ix in parts:
+        full[ix] = np.asarray(v.value).ravel()
+    values = tuple(float(v) for v in full)
     objective = float(prob.value) + milp.constant if prob.value is not None else None
     if gap is not None and (gap != gap or gap > 1e30):  # NaN/inf: no bound
         gap = None
@@ -270,7 +322,9 @@ def allocate_with(
     start = time.perf_counter()
     if near is not None:
         fixed = {p.name: p.timestep for p in near.processors if p.timestep_given}
-        opts = replace(opts, timesteps={**fixed, **opts.timesteps})
+        opts = replace(
+            opts, timesteps={**fixed, **opts.timesteps}, sea=opts.sea or f"{near.name}-repaired"
+        )
     processors = _processors(opts, near)
     validate_request(sla, opts, processors)
     deadline = None if opts.time_limit is None else start + opts.time_limit

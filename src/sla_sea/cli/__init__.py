@@ -54,14 +54,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     # Build only the parser of the requested command: importing every command
     # module would cost start-up time that `sla check` must not pay.
     wanted = args_list[0] if args_list and args_list[0] in COMMANDS else None
-    for name in COMMANDS:
+    for name, module_name in COMMANDS.items():
         if wanted is not None and name != wanted:
             sub.add_parser(name, help=COMMAND_HELP[name])
             continue
         if not _available(name):
             continue
-        module = import_module(COMMANDS[name])
-        module.add_parser(sub)
+        import_module(module_name).add_parser(sub)
     args = parser.parse_args(args_list)
     module = import_module(COMMANDS[args.command])
     code: int = module.run(args)

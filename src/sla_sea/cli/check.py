@@ -9,9 +9,9 @@ from pathlib import Path as FsPath
 from typing import Any
 
 from sla_sea.checker import CheckOptions, check
+from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.diagnostics import LoadError
 from sla_sea.latency import DEFAULT_MAX_INSTANCES
-from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.loader import load_sea, load_sla
 from sla_sea.render.json import render_json
 from sla_sea.render.outcome import Outcome
@@ -93,7 +93,9 @@ def _use_color(args: argparse.Namespace, stream: Any) -> bool:
     return bool(getattr(stream, "isatty", lambda: False)())
 
 
-def render(fmt: str, outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False) -> str:
+def render(
+    fmt: str, outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False
+) -> str:
     """The report of ``outcomes`` in format ``fmt`` (``auto`` already resolved)."""
     if fmt == "json":
         return render_json(outcomes, sources)
@@ -128,7 +130,9 @@ def summaries(outcomes: list[Outcome], style: Style) -> str:
     for o in outcomes:
         if o.report is None:
             n = len(o.errors)
-            lines.append(f"{style.error('ERROR')}: {o.mapping_file}: {n} input error{'s' * (n != 1)}")
+            lines.append(
+                f"{style.error('ERROR')}: {o.mapping_file}: {n} input error{'s' * (n != 1)}"
+            )
         else:
             lines.append(f"{o.mapping_file}: {summary_line(o.report, style)}")
     return "\n".join(lines) + "\n"

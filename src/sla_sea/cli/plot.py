@@ -7,6 +7,7 @@ only when this command runs (``pip install sla_sea[plot]``).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path as FsPath
 from typing import Any
@@ -65,10 +66,8 @@ def run(args: argparse.Namespace) -> int:
         return 2
     sources: dict[str, str] = {}
     for f in (args.model, args.mapping):
-        try:
+        with contextlib.suppress(OSError, UnicodeDecodeError):
             sources[f] = FsPath(f).read_text(encoding="utf-8-sig")
-        except (OSError, UnicodeDecodeError):
-            pass
     try:
         sla = load_sla(args.model)
         sea = load_sea(args.mapping, sla)

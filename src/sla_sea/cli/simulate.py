@@ -17,7 +17,7 @@ from sla_sea.diagnostics import LoadError
 from sla_sea.executor import TICKS_PER_SECOND, Run, simulate
 from sla_sea.implementation import ImplementationError, build_implementations, load_module
 from sla_sea.loader import load_sea, load_sla
-from sla_sea.metrics import Scenario, evaluate
+from sla_sea.metrics import Scenario, Verdict, evaluate
 from sla_sea.render.text import Style, render_diagnostics
 
 
@@ -38,7 +38,9 @@ def add_parser(sub: Any) -> None:
         required=True,
         help="Python file or module with the implementations (it defines build(sla, *, scenario))",
     )
-    p.add_argument("--scenario", type=int, default=None, help="scenario number (module's SCENARIOS)")
+    p.add_argument(
+        "--scenario", type=int, default=None, help="scenario number (module's SCENARIOS)"
+    )
     p.add_argument("--duration", type=float, default=None, help="logical seconds to run")
     p.add_argument("--trace", help="write a CSV trace (t in seconds, one column per output)")
     p.add_argument(
@@ -82,7 +84,7 @@ def _format_metrics(scenario: Scenario, run: Run, style: Style) -> tuple[str, bo
         "rise_time": ("P3 rise time (10-90 %)", m.rise_time, "s"),
         "steady_state_error": ("P4 steady-state error", m.steady_state_error, "%"),
     }
-    verdicts = {v.requirement.metric: v for v in m.verdicts or ()}
+    verdicts: dict[str, Verdict] = {v.requirement.metric: v for v in m.verdicts or ()}
     for metric, (label, value, unit) in figures.items():
         shown = "n/a" if value is None else f"{value:.2f} {unit}"
         v = verdicts.get(metric)
@@ -122,7 +124,9 @@ def run(args: argparse.Namespace) -> int:
             )
         scenario = scenarios.get(number)
     per_s = TICKS_PER_SECOND[sla.time_unit]
-    seconds = args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
+    seconds = (
+        args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
+    )
     duration = round(seconds * per_s)
     record = list(args.record)
     if scenario is not None and scenario.signal not in record:
@@ -159,9 +163,10 @@ def run(args: argparse.Namespace) -> int:
             write_atomic(args.trace, result.to_csv())
         except AtomicWriteError as exc:
             return _fail(str(exc))
+    n = len(sea.processors)
     sys.stdout.write(
         f"simulated {seconds:g} s of `{sla.name}` on `{sea.name}` "
-        f"({len(sea.processors)} processor{'s' * (len(sea.processors) != 1)}, engine {args.engine})\n"
+        f"({n} processor{'s' * (n != 1)}, engine {args.engine})\n"
     )
     if scenario is None:
         return 0

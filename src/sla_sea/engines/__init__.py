@@ -13,7 +13,8 @@ from sla_sea.executor import Run, simulate
 
 
 def _mosaik(*args: Any, **kwargs: Any) -> Run:
-    from sla_sea.engines.mosaik_engine import simulate_mosaik
+    # Imported on use: the registry must not pull mosaik into the checker path.
+    from sla_sea.engines.mosaik_engine import simulate_mosaik  # noqa: PLC0415
 
     return simulate_mosaik(*args, **kwargs)
 

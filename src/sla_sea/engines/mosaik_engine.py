@@ -40,8 +40,9 @@ class MosaikMissingError(RuntimeError):
 def require_mosaik() -> ModuleType:
     """Import mosaik, or raise :class:`MosaikMissingError` with the install hint."""
     try:
-        import mosaik
-        import mosaik_api_v3  # noqa: F401
+        # mosaik is an optional extra: imported here, never at module level.
+        import mosaik  # noqa: PLC0415
+        import mosaik_api_v3  # noqa: F401, PLC0415
     except ImportError as exc:
         raise MosaikMissingError(MISSING_SUPPORT_MESSAGE) from exc
     return mosaik
@@ -80,8 +81,7 @@ def system_spec(sla: Sla, sea: Sea) -> dict[str, Any]:
         ],
         "dataflows": [[d.producer, d.output, d.consumer, d.input] for d in sla.dataflows],
         "processors": [
-            {"name": p.name, "order": list(p.order), "timestep": p.timestep}
-            for p in sea.processors
+            {"name": p.name, "order": list(p.order), "timestep": p.timestep} for p in sea.processors
         ],
     }
 
@@ -104,8 +104,7 @@ def system_from_spec(spec: Mapping[str, Any]) -> tuple[Sla, Sea]:
     sea = Sea(
         spec["name"],
         tuple(
-            Processor(p["name"], tuple(p["order"]), int(p["timestep"]))
-            for p in spec["processors"]
+            Processor(p["name"], tuple(p["order"]), int(p["timestep"])) for p in spec["processors"]
         ),
     )
     return sla, sea
@@ -153,7 +152,8 @@ def simulate_mosaik(
     ``addresses`` maps a processor name to ``host:port`` where a processor process
     already waits (``python -m sla_sea.engines.mosaik_processor HOST:PORT --remote``);
     the others are started by mosaik. ``faults`` (model -> (tick, bias)) is passed
-    to the models module's ``build`` in every process. Results equal :func:`sla_sea.executor.simulate`'s.
+    to the models module's ``build`` in every process. Results equal
+    :func:`sla_sea.executor.simulate`'s.
 
     Raises:
         MosaikMissingError: mosaik is not installed.
@@ -161,7 +161,7 @@ def simulate_mosaik(
             output.
     """
     require_mosaik()
-    from sla_sea import loader  # type: ignore[attr-defined, unused-ignore]
+    from sla_sea import loader  # noqa: PLC0415 (keeps this module light to import)
 
     sla = loader.load_sla(model_path)
     sea = loader.load_sea(mapping_path, sla)

@@ -90,7 +90,7 @@ _MODULES: dict[str, ModuleType] = {}
 def _load_system(entry: Mapping[str, Any]) -> tuple[Sla, Sea]:
     if "spec" in entry:
         return system_from_spec(entry["spec"])
-    from sla_sea import loader  # type: ignore[attr-defined, unused-ignore]
+    from sla_sea import loader  # noqa: PLC0415 (only file-based runs need the loader)
 
     sla = loader.load_sla(entry["model"])
     return sla, loader.load_sea(entry["mapping"], sla)
@@ -184,10 +184,10 @@ def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
             # time-shifted connection: the port's initial value stands.
             if item is None:
                 continue
-            src = int(item[0])
-            if src > ch.last_seen:
-                ch.last_seen = src
-                ch.pending.append((src, decode_value(item[1])))
+            sent = int(item[0])
+            if sent > ch.last_seen:
+                ch.last_seen = sent
+                ch.pending.append((sent, decode_value(item[1])))
     if t % lp.timestep or t >= lp.duration:
         return
     for ch in lp.channels.values():
@@ -218,11 +218,11 @@ def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
                 lp.history[f"{job.name}.{port}"].append((t, v))
 
 
-class ProcessorSim(mosaik_api_v3.Simulator):  # type: ignore[misc]
+class ProcessorSim(mosaik_api_v3.Simulator):
     """mosaik's view of the hosted logical processors: one entity each."""
 
     def __init__(self) -> None:
-        super().__init__(
+        super().__init__(  # type: ignore[no-untyped-call]
             {
                 "api_version": "3.0",
                 "type": "time-based",
@@ -238,11 +238,11 @@ class ProcessorSim(mosaik_api_v3.Simulator):  # type: ignore[misc]
         self,
         sid: str,
         time_resolution: float = 1.0,
-        entities: list[dict[str, Any]] | None = None,
-    ) -> dict[str, Any]:
+        **sim_params: Any,
+    ) -> Any:
         attrs: list[str] = []
         g = 0
-        for entry in entities or []:
+        for entry in sim_params.get("entities") or []:
             lp = build_lp(entry)
             self.lps[lp.key] = lp
             g = gcd(g, lp.timestep)
@@ -254,9 +254,10 @@ class ProcessorSim(mosaik_api_v3.Simulator):  # type: ignore[misc]
             "params": ["key"],
             "attrs": sorted(set(attrs)),
         }
-        return dict(self.meta)
+        return self.meta
 
-    def create(self, num: int, model: str, key: str = "") -> list[dict[str, Any]]:
+    def create(self, num: int, model: str, **model_params: Any) -> Any:
+        key = str(model_params.get("key", ""))
         if num != 1 or key not in self.lps:
             msg = f"no hosted processor `{key}` (or more than one requested)"
             raise ValueError(msg)

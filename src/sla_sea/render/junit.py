@@ -30,7 +30,9 @@ def _unattached(report: Report) -> list[Diagnostic]:
     return [d for d in report.diagnostics if d.span is None or d.span not in spans]
 
 
-def _case(suite: ET.Element, classname: str, name: str, file: str | None, line: int | None) -> ET.Element:
+def _case(
+    suite: ET.Element, classname: str, name: str, file: str | None, line: int | None
+) -> ET.Element:
     case = ET.SubElement(suite, "testcase", classname=classname, name=name, time="0")
     if file is not None:
         case.set("file", file)
@@ -60,9 +62,8 @@ def _suite(root: ET.Element, outcome: Outcome, sources: Mapping[str, str]) -> No
         for r in report.constraints:
             c = r.constraint
             tests += 1
-            case = _case(
-                suite, classname, c.name, c.span.file if c.span else None, c.span.line if c.span else None
-            )
+            file, line = (c.span.file, c.span.line) if c.span else (None, None)
+            case = _case(suite, classname, c.name, file, line)
             diags = constraint_diagnostics(report, r)
             if r.ok:
                 if diags:

@@ -90,7 +90,10 @@ def _table(rows: list[list[str]], indent: str = "  ") -> list[str]:
     if not rows:
         return []
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    return [indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
+    return [
+        indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
+        for r in rows
+    ]
 
 
 def summary_line(report: Report, style: Style = PLAIN) -> str:
@@ -121,14 +124,21 @@ def render_text(
         return "\n".join(out) + "\n"
     unit = report.sla.time_unit
     out.append("")
-    out.append(style.bold(f"constraints (times in {unit}, counts per hyperperiod {report.hyperperiod})"))
+    out.append(
+        style.bold(f"constraints (times in {unit}, counts per hyperperiod {report.hyperperiod})")
+    )
     rows = [["", "name", "kind", "figures"]]
     for r in sorted(report.constraints, key=lambda r: r.ok):
         mark = "ok" if r.ok else "FAIL"
         if isinstance(r, LatencyResult):
             c = r.constraint
             bounds = " and ".join(
-                b for b in (f">= {c.min}" if c.min is not None else "", f"<= {c.max}" if c.max is not None else "") if b
+                b
+                for b in (
+                    f">= {c.min}" if c.min is not None else "",
+                    f"<= {c.max}" if c.max is not None else "",
+                )
+                if b
             )
             fig = f"`{c.path.label}` latency {r.latency.min}..{r.latency.max} (required {bounds})"
         else:

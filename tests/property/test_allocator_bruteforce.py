@@ -1,0 +1,141 @@
+"""The allocator against brute force on small random SLAs (3-4 models, 2 processors).
+
+Laws:
+- completeness: when some partition and order (checked with ``checker.is_valid``)
+  satisfies every constraint, the allocator finds a mapping;
+- soundness: every mapping it returns passes the checker;
+- optimality: its objective value equals the brute-force optimum;
+- infeasibility is only claimed when brute force finds nothing.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sla_sea.checker import is_valid
+from sla_sea.model import (
+    CoincidenceConstraint,
+    Constraint,
+    Dataflow,
+    LatencyConstraint,
+    Model,
+    Path,
+    Port,
+    Processor,
+    Sea,
+    Sla,
+    default_timestep,
+)
+
+pytest.importorskip("cvxpy")
+
+from sla_sea.allocator import allocate  # noqa: E402
+from sla_sea.allocator.verify import max_load, traffic  # noqa: E402
+
+pytestmark = pytest.mark.property
+
+PERIODS = (5, 10, 20, 10, 4, 6)
+
+
+@st.composite
+def small_slas(draw: st.DrawFn) -> Sla:
+    """3-4 models, a few dataflows, latency and coincidence constraints."""
+    n = draw(st.integers(3, 4))
+    periods = [draw(st.sampled_from(PERIODS)) for _ in range(n)]
+    offsets = [draw(st.sampled_from((0, 0, 0, p // 2))) for p in periods]
+    edges = draw(
+        st.lists(
+            st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)).filter(lambda e: e[0] != e[1]),
+            min_size=2,
+            max_size=5,
+            unique=True,
+        )
+    )
+    inputs: dict[int, list[str]] = {i: [] for i in range(n)}
+    dfs: list[Dataflow] = []
+    for a, b in edges:
+        port = f"i{len(inputs[b])}"
+        inputs[b].append(port)
+        dfs.append(Dataflow(f"m{a}", "o", f"m{b}", port))
+    costs = [draw(st.sampled_from((None, 1.0, 2.0, 3.0))) for _ in range(n)]
+    models = tuple(
+        Model(
+            f"m{i}",
+            periods[i],
+            offsets[i],
+            inputs=tuple(Port(p) for p in inputs[i]),
+            outputs=(Port("o"),),
+            cost=costs[i],
+        )
+        for i in range(n)
+    )
+    constraints: list[Constraint] = []
+    for k, df in enumerate(dfs[:2]):
+        lo = draw(st.sampled_from((None, None, 5)))
+        hi = draw(st.sampled_from((None, 0, 5, 10, 20)))
+        if lo is None and hi is None:
+            hi = 10
+        constraints.append(LatencyConstraint(f"lat{k}", Path((df,)), min=lo, max=hi))
+    # A coincidence at a consumer with two inputs: the direct path and a two-hop one if any.
+    for df in dfs:
+        into = [d for d in dfs if d.consumer == df.consumer and d != df]
+        if into and draw(st.booleans()):
+            paths = (Path((df,)), Path((into[0],)))
+            constraints.append(CoincidenceConstraint("coinc", df.consumer, paths=paths))
+            break
+    return Sla("random", "ms", models, tuple(dfs), tuple(constraints))
+
+
+def _ts(sla: Sla, order: tuple[str, ...]) -> int:
+    vals: list[int] = []
+    for m in order:
+        mod = sla.model(m)
+        vals.append(mod.period)
+        if mod.offset:
+            vals.append(mod.offset)
+    return default_timestep(tuple(vals))
+
+
+def brute_force(sla: Sla, processors: int) -> list[Sea]:
+    """Every valid SEA on at most ``processors`` processors (gcd-rule timesteps)."""
+    names = sla.model_names
+    out: list[Sea] = []
+    for assign in itertools.product(range(processors), repeat=len(names)):
+        groups = [[m for m, a in zip(names, assign, strict=True) if a == p] for p in range(processors)]
+        groups = [g for g in groups if g]
+        for orders in itertools.product(*(itertools.permutations(g) for g in groups)):
+            sea = Sea(
+                "bf",
+                tuple(Processor(f"lp{i + 1}", o, _ts(sla, o)) for i, o in enumerate(orders)),
+            )
+            if is_valid(sla, sea):
+                out.append(sea)
+    return out
+
+
+def value(sla: Sla, sea: Sea, objective: str) -> float:
+    if objective == "traffic":
+        return float(traffic(sla, sea))
+    if objective == "balance":
+        return max_load(sla, sea)
+    return float(len(sea.processors))
+
+
+class TestAllocatorAgainstBruteForce:
+    @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(small_slas(), st.sampled_from(("traffic", "balance", "processors")))
+    def test_finds_the_brute_force_optimum(self, sla: Sla, objective: str) -> None:
+        """The allocator finds a valid mapping exactly when one exists, with the optimal value."""
+        valid = brute_force(sla, 2)
+        result = allocate(sla, 2, objective=objective, explain=False)
+        if not valid:
+            assert result.status == "infeasible"
+            return
+        assert result.sea is not None, result.message
+        assert is_valid(sla, result.sea)
+        best = min(value(sla, s, objective) for s in valid)
+        assert value(sla, result.sea, objective) == pytest.approx(best, rel=1e-3, abs=1e-6)

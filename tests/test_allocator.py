@@ -1,0 +1,280 @@
+"""The allocator: verified mappings, known optima, repairs, conflicts, options files."""
+
+from __future__ import annotations
+
+from pathlib import Path as FsPath
+
+import pytest
+
+from sla_sea.checker import check
+from sla_sea.model import (
+    CoincidenceConstraint,
+    Dataflow,
+    LatencyConstraint,
+    Model,
+    Path,
+    Port,
+    Processor,
+    Sea,
+    Sla,
+)
+
+pytest.importorskip("cvxpy")
+
+from sla_sea.allocator import (  # noqa: E402
+    AllocationError,
+    AllocationOptions,
+    ConfigError,
+    allocate,
+    parse_options,
+    render_mapping,
+)
+from sla_sea.allocator.problem import candidate_timesteps, encode_constraint  # noqa: E402
+from sla_sea.allocator.verify import loads, traffic  # noqa: E402
+from sla_sea.cli import main  # noqa: E402
+from sla_sea.loader import load_sea, load_sla  # noqa: E402
+
+ROOT = FsPath(__file__).resolve().parent.parent
+FIG9 = ROOT / "examples" / "fig9" / "model.yaml"
+RROSACE = ROOT / "examples" / "rrosace" / "model.yaml"
+REVERSE = ROOT / "examples" / "rrosace" / "mappings" / "fcc-reverse-order.yaml"
+
+
+def _model(name: str, period: int = 10, ins: tuple[str, ...] = ("i",)) -> Model:
+    return Model(name, period, inputs=tuple(Port(p) for p in ins), outputs=(Port("o"),))
+
+
+def _loop_sla() -> Sla:
+    """A -> B -> A with zero-latency requirements both ways (no order can give both)."""
+    ab = Dataflow("A", "o", "B", "i")
+    ba = Dataflow("B", "o", "A", "i")
+    bc = Dataflow("B", "o", "C", "i")
+    return Sla(
+        "loop",
+        "ms",
+        (_model("A"), _model("B"), _model("C")),
+        (ab, ba, bc),
+        (
+            LatencyConstraint("ab", Path((ab,)), max=0),
+            LatencyConstraint("bc", Path((bc,)), max=10),
+            LatencyConstraint("ba", Path((ba,)), max=0),
+        ),
+    )
+
+
+class TestFig9:
+    def test_two_processors_exactly_cost_one_dataflow(self) -> None:
+        """On exactly two processors, one dataflow crosses, and C runs before its neighbour."""
+        sla = load_sla(str(FIG9))
+        r = allocate(sla, 2, exact=True)
+        assert r.status == "optimal"
+        assert r.sea is not None
+        assert r.objective_value == 1
+        assert check(sla, r.sea).ok
+        shared = next(p for p in r.sea.processors if "C" in p.order)
+        assert shared.order[0] == "C"  # a neighbour before C would read A/B one step early
+
+    def test_one_processor_holds_with_no_traffic(self) -> None:
+        """Everything on one processor satisfies Fig. 9 with no inter-processor dataflow."""
+        sla = load_sla(str(FIG9))
+        r = allocate(sla, 1)
+        assert r.sea is not None
+        assert r.objective_value == 0
+        assert check(sla, r.sea).ok
+
+    def test_pinned_coincidence_conflict_is_named(self) -> None:
+        """With A and C pinned together, B apart, and A->C at zero age, coincidence fails."""
+        sla = load_sla(str(FIG9))
+        ac = sla.dataflows[0]
+        zero = LatencyConstraint("zero-age", Path((ac,)), max=0)
+        tight = Sla(sla.name, sla.time_unit, sla.models, sla.dataflows, (*sla.constraints, zero))
+        r = allocate(tight, 2, pinned={"A": "lp1", "C": "lp1", "B": "lp2"})
+        assert r.status == "infeasible"
+        assert r.sea is None
+        assert set(r.conflict) == {"c-coincident", "zero-age"}
+        assert "cannot both hold" in r.message
+
+
+class TestRRosace:
+    @pytest.mark.parametrize("n", [1, 2, 3, 4])
+    def test_balanced_allocation_is_verified(self, n: int) -> None:
+        """On exactly n processors the balanced mapping passes the checker, coincidences included."""
+        sla = load_sla(str(RROSACE))
+        r = allocate(sla, n, objective="balance", exact=True)
+        assert r.status == "optimal"
+        assert r.sea is not None
+        assert len(r.sea.processors) == n
+        report = check(sla, r.sea)
+        assert report.ok
+        assert all(c.ok for c in report.constraints if c.constraint.kind == "coincidence")
+        total = sum(loads(sla, r.sea).values())
+        biggest = max((m.cost or 0) / m.period for m in sla.models)
+        assert r.objective_value is not None
+        assert r.objective_value >= max(total / n, biggest) - 1e-9
+
+    def test_repair_moves_each_com_before_its_mon(self) -> None:
+        """The smallest repair of the reversed FCC mapping swaps COM and MON of both FCCs."""
+        sla = load_sla(str(RROSACE))
+        near = load_sea(str(REVERSE), sla)
+        assert not check(sla, near).ok
+        r = allocate(sla, near=near)
+        assert r.sea is not None
+        assert r.distance is not None
+        assert (r.distance.moves, r.distance.flips) == (0, 2)
+        assert r.moves == (
+            "put `fcc1_com` before `fcc1_mon` on `lp2`",
+            "put `fcc2_com` before `fcc2_mon` on `lp2`",
+        )
+        assert check(sla, r.sea).ok
+
+
+class TestInfeasible:
+    def test_zero_latency_loop_names_both_constraints(self) -> None:
+        """A loop with zero-latency requirements both ways is infeasible, blamed on the pair."""
+        r = allocate(_loop_sla(), 2)
+        assert r.status == "infeasible"
+        assert r.conflict == ("ab", "ba")
+        assert r.message == "`ab` and `ba` cannot both hold with at most 2 processors"
+
+    def test_structural_conflict_is_reported(self) -> None:
+        """Three models that must be apart cannot fit on two processors, whatever the SLA."""
+        r = allocate(_loop_sla(), 2, apart=[("A", "B", "C")])
+        assert r.status == "infeasible"
+        assert r.conflict == ()
+        assert "processor requirements" in r.message
+
+
+class TestRequirements:
+    def test_load_bound_splits_the_models(self) -> None:
+        """A load bound below the total load forces two processors, each within the bound."""
+        models = tuple(
+            Model(f"m{i}", 10, cost=4.0, inputs=(Port("i"),), outputs=(Port("o"),)) for i in range(3)
+        )
+        dfs = (Dataflow("m0", "o", "m1", "i"), Dataflow("m1", "o", "m2", "i"))
+        sla = Sla("chain", "ms", models, dfs)
+        r = allocate(sla, 3, load_bound=0.8)
+        assert r.sea is not None
+        assert len(r.sea.processors) == 2
+        assert r.objective_value == 1  # one of the two chain links crosses
+        assert max(loads(sla, r.sea).values()) <= 0.8
+
+    def test_pins_together_and_apart_are_honoured(self) -> None:
+        """Pinned models stay put, grouped models share, separated models do not."""
+        sla = _loop_sla()
+        sla = Sla(sla.name, sla.time_unit, sla.models, sla.dataflows, ())
+        r = allocate(sla, 3, pinned={"C": "lp3"}, together=[("A", "C")], apart=[("A", "B")])
+        assert r.sea is not None
+        assert r.sea.processor_of("C").name == "lp3"
+        assert r.sea.processor_of("A").name == "lp3"
+        assert r.sea.processor_of("B").name != "lp3"
+        assert traffic(sla, r.sea) == 3
+
+    def test_unknown_pin_is_an_error(self) -> None:
+        """Pinning a model that does not exist is rejected before solving."""
+        with pytest.raises(AllocationError, match="`ghost`"):
+            allocate(_loop_sla(), 2, pinned={"ghost": "lp1"})
+
+    def test_gcd_rule_gives_a_slow_processor_its_own_timestep(self) -> None:
+        """Candidate timesteps are the gcd-closure of the periods; 20 ms alone runs at 20."""
+        models = (_model("fast", 5, ()), _model("slow", 20))
+        dfs = (Dataflow("fast", "o", "slow", "i"),)
+        sla = Sla("two", "ms", models, dfs)
+        assert candidate_timesteps(sla) == ((5, 20), (5, 20))
+        r = allocate(sla, 2, exact=True)
+        assert r.sea is not None
+        assert r.sea.processor_of("slow").timestep == 20
+
+    def test_fixed_timestep_is_written_explicitly(self) -> None:
+        """A fixed timestep is honoured and written in the mapping file."""
+        models = (_model("fast", 5, ()), _model("slow", 20))
+        sla = Sla("two", "ms", models, (Dataflow("fast", "o", "slow", "i"),))
+        r = allocate(sla, ("a", "b"), exact=True, pinned={"slow": "b"}, timesteps={"b": 10})
+        assert r.sea is not None
+        assert r.sea.processor("b").timestep == 10
+        assert "b: {order: [slow], timestep: 10}" in render_mapping(r.sea)
+
+
+class TestEncoding:
+    def test_fig9_coincidence_forbids_unequal_delays(self) -> None:
+        """With equal periods, Fig. 9's coincidence holds exactly when both hops have equal delay."""
+        sla = load_sla(str(FIG9))
+        enc = encode_constraint(sla, sla.constraints[0], (10,))
+        assert enc.exact
+        assert enc.combinations == 4
+        forbidden = {tuple(d for _, d in ng) for ng in enc.nogoods}
+        assert forbidden == {(0, 10), (10, 0)}
+
+
+class TestOutput:
+    def test_mapping_text(self) -> None:
+        """The mapping file has the header, flow lists, and explicit timesteps only when given."""
+        sea = Sea(
+            "s",
+            (
+                Processor("lp1", ("a", "b"), 5),
+                Processor("lp2", ("c",), 20, timestep_given=True),
+            ),
+        )
+        assert render_mapping(sea, ("generated by `sla allocate`",)) == (
+            "# generated by `sla allocate`\n"
+            "sea: s\n"
+            "processors:\n"
+            "  lp1: [a, b]\n"
+            "  lp2: {order: [c], timestep: 20}\n"
+        )
+
+
+class TestConfig:
+    def test_every_problem_is_reported(self) -> None:
+        """An options file with several mistakes lists all of them."""
+        with pytest.raises(ConfigError) as info:
+            parse_options({"processors": 0, "objective": "speed", "colour": 1}, "a.yaml")
+        assert len(info.value.problems) == 3
+
+    def test_valid_file_parses(self) -> None:
+        """A complete options mapping becomes the matching AllocationOptions."""
+        opts = parse_options(
+            {
+                "processors": ["lp1", "hil"],
+                "objective": "balance",
+                "load_bound": 0.5,
+                "pinned": {"engine": "hil"},
+                "together": [["a", "b"]],
+                "timesteps": {"hil": 5},
+            }
+        )
+        assert opts == AllocationOptions(
+            processors=("lp1", "hil"),
+            objective="balance",
+            load_bound=0.5,
+            pinned={"engine": "hil"},
+            together=(("a", "b"),),
+            timesteps={"hil": 5},
+        )
+
+
+class TestCli:
+    def test_allocate_then_check(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        """`sla allocate` writes a mapping that `sla-check` accepts (exit codes 0 and 0)."""
+        out = tmp_path / "m.yaml"
+        code = main(["allocate", str(FIG9), "--processors", "2", "--exact", "-o", str(out)])
+        assert code == 0
+        text = out.read_text()
+        assert text.startswith("# generated by `sla allocate`")
+        capsys.readouterr()
+        assert main(["check", str(FIG9), str(out)]) == 0
+
+    def test_infeasible_exits_1(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        """No mapping on the pinned conflict: exit 1 and the conflicting constraints named."""
+        cfg = tmp_path / "allocation.yaml"
+        cfg.write_text("processors: 2\npinned: {A: lp1, B: lp1}\napart: [[A, B]]\n")
+        code = main(["allocate", str(FIG9), "--config", str(cfg)])
+        assert code == 1
+        assert "no mapping" in capsys.readouterr().out
+
+    def test_bad_config_exits_2(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        """An invalid options file is an input error (exit 2) naming the key."""
+        cfg = tmp_path / "allocation.yaml"
+        cfg.write_text("processors: two\n")
+        assert main(["allocate", str(FIG9), "--config", str(cfg)]) == 2
+        assert "`processors`" in capsys.readouterr().err

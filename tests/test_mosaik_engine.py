@@ -1,0 +1,407 @@
+"""The mosaik engine gives the in-process executor's results, read for read (issue 8).
+
+Laws:
+- for R-ROSACE scenario 1 on the centralized, fcc-reverse-order and distributed
+  mappings, and for hundreds of random SLAs/SEAs, ``Run.times``, ``Run.traces``
+  and the observed provenance ``Run.reads`` equal ``executor.simulate``'s;
+- a value produced at ``t`` on processor A is read on another processor from
+  ``t + ts_A`` on, never earlier (formalism 4), in both directions of a cycle;
+- processors already running at loopback addresses (mosaik's ``connect``) give
+  the same answers as processors started by mosaik.
+"""
+
+from __future__ import annotations
+
+import random
+import socket
+import subprocess
+import sys
+import time
+from math import gcd
+from pathlib import Path as FsPath
+
+import pytest
+
+pytest.importorskip("mosaik")
+
+from sla_sea.engines import ENGINES
+from sla_sea.engines.mosaik_engine import (
+    MosaikJob,
+    run_jobs,
+    simulate_mosaik,
+    system_from_spec,
+    system_spec,
+)
+from sla_sea.executor import Run, simulate
+from sla_sea.implementation import build_implementations, load_module
+from sla_sea.model import Dataflow, Model, Port, Processor, Sea, Sla
+from sla_sea.timing import hyperperiod
+
+ROOT = FsPath(__file__).resolve().parents[1]
+MODELS = str(ROOT / "tests" / "mosaik_models.py")
+RROSACE = ROOT / "examples" / "rrosace"
+PERIODS = (1, 2, 3, 4, 5, 6, 10, 12, 15, 20)
+
+
+def random_system(rng: random.Random, index: int) -> tuple[Sla, Sea]:
+    """A random SLA/SEA: mixed periods, offsets, fan-in/out, cycles, self-loops, timesteps."""
+    n = rng.randint(1, 6)
+    periods = [rng.choice(PERIODS) for _ in range(n)]
+    offsets = [rng.randrange(p) if rng.random() < 0.5 else 0 for p in periods]
+    inputs: dict[int, list[str]] = {i: [] for i in range(n)}
+    dataflows: list[Dataflow] = []
+    for _ in range(rng.randint(0, 3 * n)):
+        a, b = rng.randrange(n), rng.randrange(n)
+        port = f"i{len(inputs[b])}"
+        inputs[b].append(port)
+        dataflows.append(Dataflow(f"m{a}", "o", f"m{b}", port))
+    models = tuple(
+        Model(
+            f"m{i}",
+            periods[i],
+            offsets[i],
+            inputs=tuple(Port(p) for p in inputs[i]),
+            outputs=(Port("o"),),
+            initial={"o": float(-1 - i)} if rng.random() < 0.5 else {},
+        )
+        for i in range(n)
+    )
+    sla = Sla(f"random{index}", "ms", models, tuple(dataflows))
+    k = rng.randint(1, 4)
+    names = list(sla.model_names)
+    rng.shuffle(names)
+    procs: list[Processor] = []
+    assign = [rng.randrange(k) for _ in names]
+    for p in range(k):
+        members = tuple(m for m, a in zip(names, assign, strict=True) if a == p)
+        if not members:
+            continue
+        g = 0
+        for m in members:
+            g = gcd(g, sla.model(m).period)
+            if sla.model(m).offset:
+                g = gcd(g, sla.model(m).offset)
+        ts = rng.choice([d for d in range(1, g + 1) if g % d == 0]) if rng.random() < 0.5 else g
+        procs.append(Processor(f"lp{p}", members, ts))
+    return sla, Sea(f"random{index}", tuple(procs))
+
+
+def duration_of(sla: Sla, sea: Sea) -> int:
+    return 3 * hyperperiod(sla, sea) + max(m.offset for m in sla.models) + 1
+
+
+def reference(job: MosaikJob) -> Run:
+    impls = build_implementations(load_module(MODELS), job.sla)
+    return simulate(
+        job.sla,
+        job.sea,
+        impls,
+        duration=job.duration,
+        record=job.record,
+        provenance=job.provenance,
+        sample_period=job.sample_period,
+    )
+
+
+def assert_same(got: Run, want: Run) -> None:
+    assert got.times == want.times
+    assert got.traces == want.traces
+    assert got.reads is not None and want.reads is not None
+    assert sorted(got.reads, key=repr) == sorted(want.reads, key=repr)
+
+
+def job_for(sla: Sla, sea: Sea, duration: int | None = None) -> MosaikJob:
+    return MosaikJob(
+        sla,
+        sea,
+        MODELS,
+        duration_of(sla, sea) if duration is None else duration,
+        record=tuple(f"{m}.o" for m in sla.model_names),
+        provenance=True,
+    )
+
+
+def fig9() -> Sla:
+    """The paper's Fig. 9 plus a cycle back from C to A (both directions cross LPs)."""
+    return Sla(
+        "fig9",
+        "ms",
+        (
+            Model("A", 10, inputs=(Port("x"),), outputs=(Port("o"),)),
+            Model("B", 10, outputs=(Port("o"),)),
+            Model("C", 10, inputs=(Port("a"), Port("b")), outputs=(Port("o"),)),
+        ),
+        (
+            Dataflow("A", "o", "C", "a"),
+            Dataflow("B", "o", "C", "b"),
+            Dataflow("C", "o", "A", "x"),
+        ),
+    )
+
+
+class TestReadRule:
+    """Delivery across processors follows formalism 4 exactly, on hand-worked cases."""
+
+    def test_fig9_first_partition(self) -> None:
+        """Every model on its own LP (ts 10): each remote read at t gets the instance t - 10."""
+        sla = fig9()
+        sea = Sea(
+            "p1",
+            (
+                Processor("lp_a", ("A",), 10),
+                Processor("lp_b", ("B",), 10),
+                Processor("lp_c", ("C",), 10),
+            ),
+        )
+        run = run_jobs([job_for(sla, sea, 40)])[0]
+        assert run.reads is not None
+        got = {(r.consumer, r.input, r.time): r.source for r in run.reads}
+        assert got[("C", "a", 0)] is None
+        assert got[("C", "b", 0)] is None
+        assert got[("C", "a", 10)] == 0
+        assert got[("C", "b", 30)] == 20
+        assert got[("A", "x", 10)] == 0
+        assert got[("A", "x", 30)] == 20
+
+    def test_fig9_second_partition(self) -> None:
+        """A before C on C's LP, B elsewhere: C at t reads A from t and B from t - 10."""
+        sla = fig9()
+        sea = Sea("p2", (Processor("lp1", ("A", "C"), 10), Processor("lp2", ("B",), 10)))
+        run = run_jobs([job_for(sla, sea, 40)])[0]
+        assert run.reads is not None
+        got = {(r.consumer, r.input, r.time): r.source for r in run.reads}
+        assert [got[("C", "a", t)] for t in (0, 10, 20, 30)] == [0, 10, 20, 30]
+        assert [got[("C", "b", t)] for t in (0, 10, 20, 30)] == [None, 0, 10, 20]
+        # C's output reaches A, before it in the order, one step later.
+        assert [got[("A", "x", t)] for t in (0, 10, 20, 30)] == [None, 0, 10, 20]
+
+    def test_producer_timestep_sets_the_delay(self) -> None:
+        """A fast consumer (ts 1) reads a slow producer (period 5, ts 5) 5 ticks after each run."""
+        sla = Sla(
+            "slow-fast",
+            "ms",
+            (
+                Model("P", 5, outputs=(Port("o"),)),
+                Model("Q", 1, inputs=(Port("i0"),), outputs=(Port("o"),)),
+            ),
+            (Dataflow("P", "o", "Q", "i0"),),
+        )
+        sea = Sea("s", (Processor("lp0", ("P",), 5), Processor("lp1", ("Q",), 1)))
+        run = run_jobs([job_for(sla, sea, 16)])[0]
+        assert run.reads is not None
+        sources = [r.source for r in run.reads if r.consumer == "Q"]
+        assert sources == [None] * 5 + [0] * 5 + [5] * 5 + [10]
+
+    def test_slow_consumer_gets_latest_due(self) -> None:
+        """A consumer at ts 6 reads a producer of ts 4: the latest t_m with t_m + 4 <= t."""
+        sla = Sla(
+            "fast-slow",
+            "ms",
+            (
+                Model("P", 4, outputs=(Port("o"),)),
+                Model("Q", 6, inputs=(Port("i0"),), outputs=(Port("o"),)),
+            ),
+            (Dataflow("P", "o", "Q", "i0"), Dataflow("Q", "o", "P", "i0")),
+        )
+        sla = Sla(
+            sla.name,
+            "ms",
+            (
+                Model("P", 4, inputs=(Port("i0"),), outputs=(Port("o"),)),
+                sla.models[1],
+            ),
+            sla.dataflows,
+        )
+        sea = Sea("s", (Processor("lp0", ("P",), 4), Processor("lp1", ("Q",), 6)))
+        run = run_jobs([job_for(sla, sea, 25)])[0]
+        assert run.reads is not None
+        q = [(r.time, r.source) for r in run.reads if r.consumer == "Q"]
+        assert q == [(0, None), (6, 0), (12, 8), (18, 12), (24, 20)]
+        p = [(r.time, r.source) for r in run.reads if r.consumer == "P"]
+        assert p == [(0, None), (4, None), (8, 0), (12, 6), (16, 6), (20, 12), (24, 18)]
+
+
+class TestIdentityRandom:
+    """Random systems: mosaik and the executor agree on traces and provenance."""
+
+    def test_240_random_systems_shared_processes(self) -> None:
+        """240 random systems, run side by side in one world, equal the executor's runs."""
+        rng = random.Random(8)
+        jobs = [job_for(*random_system(rng, i)) for i in range(240)]
+        runs = run_jobs(jobs, shared=True)
+        for job, got in zip(jobs, runs, strict=True):
+            assert_same(got, reference(job))
+
+    def test_random_systems_one_process_per_processor(self) -> None:
+        """Random systems of 2-4 processors, each processor its own process, equal the executor."""
+        rng = random.Random(88)
+        done = 0
+        while done < 6:
+            sla, sea = random_system(rng, done)
+            if len(sea.processors) < 2 or not sla.dataflows:
+                continue
+            job = job_for(sla, sea)
+            assert_same(run_jobs([job])[0], reference(job))
+            done += 1
+
+    def test_spec_round_trip(self) -> None:
+        """The inline spec carries models, dataflows, initial values and processors unchanged."""
+        sla, sea = random_system(random.Random(3), 0)
+        sla2, sea2 = system_from_spec(system_spec(sla, sea))
+        assert [
+            (m.name, m.period, m.offset, m.input_names, dict(m.initial)) for m in sla2.models
+        ] == [(m.name, m.period, m.offset, m.input_names, dict(m.initial)) for m in sla.models]
+        assert [d.label for d in sla2.dataflows] == [d.label for d in sla.dataflows]
+        assert [(p.name, p.order, p.timestep) for p in sea2.processors] == [
+            (p.name, p.order, p.timestep) for p in sea.processors
+        ]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def listening(port: int) -> bool:
+    table = FsPath("/proc/net/tcp").read_text().splitlines()[1:]
+    for line in table:
+        fields = line.split()
+        if fields[1].endswith(f":{port:04X}") and fields[3] == "0A":
+            return True
+    return False
+
+
+def start_standalone(port: int) -> subprocess.Popen[bytes]:
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sla_sea.engines.mosaik_processor", f"127.0.0.1:{port}", "--remote"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    # The process accepts exactly one connection (mosaik's), so readiness is
+    # read from the kernel's socket table rather than probed by connecting.
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline:
+        if listening(port):
+            return proc
+        time.sleep(0.05)
+    proc.kill()
+    pytest.fail(f"processor process did not listen on port {port}")
+
+
+class TestAcrossHosts:
+    """Processors already running at addresses are reached with mosaik's `connect`."""
+
+    def test_two_processors_on_loopback(self) -> None:
+        """Two standalone processor processes on 127.0.0.1 give the executor's answers."""
+        sla = fig9()
+        sea = Sea(
+            "p3",
+            (
+                Processor("lp_a", ("A",), 5),
+                Processor("lp_b", ("B",), 10),
+                Processor("lp_c", ("C",), 10),
+            ),
+        )
+        ports = [free_port(), free_port()]
+        procs = [start_standalone(p) for p in ports]
+        try:
+            job = job_for(sla, sea, 200)
+            run = run_jobs(
+                [job], addresses={"lp_a": f"127.0.0.1:{ports[0]}", "lp_c": f"127.0.0.1:{ports[1]}"}
+            )[0]
+        finally:
+            for p in procs:
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        assert_same(run, reference(job))
+        assert [p.returncode for p in procs] == [0, 0]
+
+    def test_unknown_processor_address(self) -> None:
+        """An address for a processor the SEA does not have is refused before anything starts."""
+        sla = fig9()
+        sea = Sea("p", (Processor("lp1", ("A", "B", "C"), 10),))
+        with pytest.raises(ValueError, match="no processor `lp9`"):
+            run_jobs([job_for(sla, sea, 20)], addresses={"lp9": "127.0.0.1:1"})
+
+
+RROSACE_CASES = [
+    ("centralized", 10_000),
+    ("fcc-reverse-order", 10_000),
+    ("distributed", 3_000),
+]
+
+
+def rrosace_pair(mapping: str, duration: int) -> tuple[Run, Run]:
+    from sla_sea.loader import load_sea, load_sla
+
+    model = str(RROSACE / "model.yaml")
+    mapping_path = str(RROSACE / "mappings" / f"{mapping}.yaml")
+    record = ["flight_dynamics.vz", "flight_dynamics.h", "elevator.delta_e"]
+    sla = load_sla(model)
+    sea = load_sea(mapping_path, sla)
+    impls = build_implementations(load_module(str(RROSACE / "models.py")), sla, scenario=1)
+    want = simulate(sla, sea, impls, duration=duration, record=record, provenance=True)
+    got = simulate_mosaik(
+        model,
+        mapping_path,
+        str(RROSACE / "models.py"),
+        scenario=1,
+        duration=duration,
+        record=record,
+        provenance=True,
+    )
+    return got, want
+
+
+@pytest.mark.skipif(not (RROSACE / "models.py").exists(), reason="R-ROSACE models not present")
+class TestIdentityRrosace:
+    """R-ROSACE scenario 1: mosaik and the executor agree read for read."""
+
+    @pytest.mark.parametrize(("mapping", "duration"), RROSACE_CASES)
+    def test_scenario1_prefix(self, mapping: str, duration: int) -> None:
+        """The first seconds of scenario 1 give identical Vz/h traces and provenance."""
+        got, want = rrosace_pair(mapping, duration)
+        assert want.reads
+        assert_same(got, want)
+
+    @pytest.mark.slow
+    @pytest.mark.parametrize("mapping", ["centralized", "fcc-reverse-order", "distributed"])
+    def test_scenario1_full(self, mapping: str) -> None:
+        """All 100 s of scenario 1 give identical traces and provenance."""
+        got, want = rrosace_pair(mapping, 100_000)
+        assert_same(got, want)
+
+
+class TestPackaging:
+    """mosaik is optional and reached only through this engine."""
+
+    def test_registry(self) -> None:
+        """The engine registry names the in-process executor and the mosaik engine."""
+        assert ENGINES["inprocess"] is simulate
+        assert set(ENGINES) == {"inprocess", "mosaik"}
+
+    def test_missing_mosaik_message(self, monkeypatch: pytest.MonkeyPatch) -> None:
+        """Without mosaik, the engine says how to install it."""
+        from sla_sea.engines import mosaik_engine
+
+        monkeypatch.setitem(sys.modules, "mosaik", None)
+        with pytest.raises(
+            mosaik_engine.MosaikMissingError, match=r"pip install 'sla_sea\[mosaik\]'"
+        ):
+            mosaik_engine.require_mosaik()
+
+    def test_checker_does_not_import_mosaik(self) -> None:
+        """Importing the checker and the engine registry leaves mosaik unimported."""
+        code = (
+            "import sys, sla_sea.checker, sla_sea.engines, sla_sea.cli.check;"
+            "print('mosaik' in sys.modules)"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        )
+        assert out.stdout.strip() == "False"
+
+

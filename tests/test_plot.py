@@ -1,0 +1,144 @@
+"""Timeline pictures: what is drawn where (Fig. 9 and R-ROSACE known answers).
+
+Fig. 9, partition 2, window [0, 20): ``A`` and ``C`` run on ``lp1`` and ``B`` on
+``lp2`` at 0 and 10, so six boxes; the violation at ``C@10`` is drawn as two
+arrows, ``B@0 -> C@10`` (age 10) and ``A@10 -> C@10`` (age 0). R-ROSACE with
+MON before COM on ``lp2`` (timestep 20): each MON at 40 reads its COM's output
+of 20 (the previous FCC cycle) and ``h_filter``'s of 20 (the current cycle).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path as FsPath
+
+import pytest
+
+pytest.importorskip("matplotlib")
+
+from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+import sla_sea
+from sla_sea import cli
+from sla_sea.latency import Instance
+from sla_sea.plot import PlotError, default_constraints, plot_timeline, render_timeline
+
+ROOT = FsPath(__file__).resolve().parent.parent
+FIG9 = ROOT / "examples" / "fig9"
+RROSACE = ROOT / "examples" / "rrosace"
+
+
+@pytest.fixture(scope="module")
+def fig9_report() -> sla_sea.Report:
+    sla = sla_sea.load_sla(FIG9 / "model.yaml")
+    return sla_sea.check(sla, sla_sea.load_sea(FIG9 / "partition-2.yaml", sla))
+
+
+@pytest.fixture(scope="module")
+def reverse_report() -> sla_sea.Report:
+    sla = sla_sea.load_sla(RROSACE / "model.yaml")
+    return sla_sea.check(
+        sla, sla_sea.load_sea(RROSACE / "mappings" / "fcc-reverse-order.yaml", sla)
+    )
+
+
+def _arrows(fig: object) -> list[FancyArrowPatch]:
+    return [p for p in fig.axes[0].patches if isinstance(p, FancyArrowPatch)]  # type: ignore[attr-defined]
+
+
+class TestFig9Picture:
+    def test_boxes_and_violation_arrows(self, fig9_report: sla_sea.Report) -> None:
+        """The default picture has one box per job in [0, 20) and the two diverging reads."""
+        fig = fig9_report.timeline.plot()
+        boxes = [p for p in fig.axes[0].patches if isinstance(p, FancyBboxPatch)]
+        assert (len(boxes), len(_arrows(fig))) == (6, 2)
+        texts = {t.get_text() for t in fig.legends[0].get_texts()}
+        assert "c-coincident: B -> C — origin B@0 (age 10)" in texts
+        assert "c-coincident: A -> C — origin A@10 (age 0)" in texts
+
+    def test_path_draws_every_read_in_the_window(self, fig9_report: sla_sea.Report) -> None:
+        """The path `A -> C` over [0, 30) gives one arrow per C instance (C@0, C@10, C@20)."""
+        path = fig9_report.sla.constraints[0].paths[0]  # type: ignore[union-attr]
+        fig = plot_timeline(fig9_report.timeline, start=0, stop=30, paths=[path], constraints=[])
+        assert len(_arrows(fig)) == 3
+
+    def test_svg_is_reproducible_and_has_labels(self, fig9_report: sla_sea.Report) -> None:
+        """Two renderings give the same SVG bytes, with the processor names as text."""
+        a = render_timeline(fig9_report.timeline, "svg")
+        assert a == render_timeline(fig9_report.timeline, "svg")
+        assert b"lp1" in a and b"first violating instance" in a
+
+    def test_unknown_constraint_is_refused(self, fig9_report: sla_sea.Report) -> None:
+        """Naming a constraint that was not checked raises PlotError listing the known ones."""
+        with pytest.raises(PlotError, match="known: `c-coincident`, `age`"):
+            plot_timeline(fig9_report.timeline, constraints=["nope"])
+
+
+class TestRrosacePicture:
+    def test_both_mons_are_drawn(self, reverse_report: sla_sea.Report) -> None:
+        """By default one violated coincidence per MON is drawn."""
+        assert default_constraints(reverse_report) == [
+            "fcc1-mon-h-coincident",
+            "fcc2-mon-h-coincident",
+        ]
+
+    def test_mon_reads_previous_com_and_current_sensor(
+        self, reverse_report: sla_sea.Report
+    ) -> None:
+        """Each MON at 40 reads COM@20 (previous FCC cycle) and h_filter@20 directly."""
+        for fcc in ("fcc1", "fcc2"):
+            r = next(
+                c
+                for c in reverse_report.constraints
+                if c.constraint.name == f"{fcc}-mon-h-coincident"
+            )
+            first = r.first
+            assert first is not None
+            assert first.consumer == Instance(f"{fcc}_mon", 40)  # type: ignore[union-attr]
+            chains = {tr.instances for tr in first.traces}  # type: ignore[union-attr]
+            assert (Instance("h_filter", 20), Instance(f"{fcc}_mon", 40)) in chains
+            assert (
+                Instance("h_filter", 0),
+                Instance(f"{fcc}_com", 20),
+                Instance(f"{fcc}_mon", 40),
+            ) in chains
+        fig = reverse_report.timeline.plot()
+        # fcc1 and fcc2: direct read (1 arrow) + via COM (2 arrows), same-instance paths merged.
+        assert len(_arrows(fig)) == 6
+
+
+class TestPlotCommand:
+    def test_png_written(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        """`sla plot ... -o x.png` writes a PNG file and exits 0."""
+        out = tmp_path / "x.png"
+        code = cli.main(
+            ["plot", str(FIG9 / "model.yaml"), str(FIG9 / "partition-2.yaml"), "-o", str(out)]
+        )
+        assert (code, out.read_bytes()[:8]) == (0, b"\x89PNG\r\n\x1a\n")
+        assert capsys.readouterr().out.startswith(f"wrote {out}")
+
+    def test_unknown_extension(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        """An output name without .svg or .png is a usage error (exit 2), nothing written."""
+        out = tmp_path / "x.pdf"
+        code = cli.main(
+            ["plot", str(FIG9 / "model.yaml"), str(FIG9 / "partition-2.yaml"), "-o", str(out)]
+        )
+        assert (code, out.exists()) == (2, False)
+        assert "cannot tell the picture format" in capsys.readouterr().err
+
+    def test_bad_path_is_an_input_error(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """A --path that is no chain of dataflows exits 2, the diagnostic quoting the option."""
+        code = cli.main(
+            [
+                "plot",
+                str(FIG9 / "model.yaml"),
+                str(FIG9 / "partition-2.yaml"),
+                "-o",
+                str(tmp_path / "x.svg"),
+                "--path",
+                "C -> A",
+            ]
+        )
+        err = capsys.readouterr().err
+        assert (code, "--> --path:1:" in err) == (2, True)
