@@ -89,8 +89,22 @@ def _system(n: int, seed: int) -> Sla:
 
         with tempfile.TemporaryDirectory() as tmp:
             done = subprocess.run(
-                [sys.executable, str(gen), "--models", str(n), "--processors", "8",
-                 "--seed", str(seed), "--out", tmp],
+                [
+                    sys.executable,
+                    str(gen),
+                    "--models",
+                    str(n),
+                    "--processors",
+                    "8",
+                    "--seed",
+                    str(seed),
+                    "--out",
+                    tmp,
+                    "--latency-constraints",
+                    str(max(2, n // 20)),
+                    "--coincidence-constraints",
+                    str(max(2, n // 20)),
+                ],
                 check=False,
                 capture_output=True,
             )
@@ -125,21 +139,31 @@ def main() -> None:
     from sla_sea.loader import load_sla
 
     rrosace = load_sla(str(ROOT / "examples" / "rrosace" / "model.yaml"))
-    print(f"R-ROSACE: {len(rrosace.models)} models, {len(rrosace.dataflows)} dataflows, "
-          f"{len(rrosace.constraints)} constraints")
+    print(
+        f"R-ROSACE: {len(rrosace.models)} models, {len(rrosace.dataflows)} dataflows, "
+        f"{len(rrosace.constraints)} constraints"
+    )
     for n in (2, 3, 4):
         _row(f"rrosace balance exact {n}", rrosace, processors=n, objective="balance", exact=True)
-        _row(f"rrosace traffic <= {n}", rrosace, processors=n, objective="traffic",
-             load_bound=0.25)
+        _row(f"rrosace traffic <= {n}", rrosace, processors=n, objective="traffic", load_bound=0.25)
     for n in args.sizes:
         sla = _system(n, args.seed)
         total = sum((m.cost or 0) / m.period for m in sla.models)
-        print(f"generated: {len(sla.models)} models, {len(sla.dataflows)} dataflows, "
-              f"{len(sla.constraints)} constraints, total load {total:.3f}")
-        _row(f"gen{n} traffic 8 (load<=1.2x)", sla, processors=8, objective="traffic",
-             load_bound=1.2 * total / 8, time_limit=args.time_limit)
-        _row(f"gen{n} balance 8", sla, processors=8, objective="balance",
-             time_limit=args.time_limit)
+        print(
+            f"generated: {len(sla.models)} models, {len(sla.dataflows)} dataflows, "
+            f"{len(sla.constraints)} constraints, total load {total:.3f}"
+        )
+        _row(
+            f"gen{n} traffic 8 (load<=1.2x)",
+            sla,
+            processors=8,
+            objective="traffic",
+            load_bound=1.2 * total / 8,
+            time_limit=args.time_limit,
+        )
+        _row(
+            f"gen{n} balance 8", sla, processors=8, objective="balance", time_limit=args.time_limit
+        )
 
 
 if __name__ == "__main__":

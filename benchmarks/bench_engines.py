@@ -25,24 +25,36 @@ from sla_sea.implementation import build_implementations, load_module  # noqa: E
 from sla_sea.loader import load_sea, load_sla  # noqa: E402
 
 
-def bench(label: str, model: str, mapping: str, models: str, duration: int, record: list[str],
-          scenario: int | None) -> None:
+def bench(
+    label: str,
+    *,
+    model: str,
+    mapping: str,
+    models: str,
+    duration: int,
+    record: list[str],
+    scenario: int | None,
+) -> None:
     sla = load_sla(model)
     sea = load_sea(mapping, sla)
     impls = build_implementations(load_module(models), sla, scenario=scenario)
     t0 = time.perf_counter()
     want = simulate(sla, sea, impls, duration=duration, record=record, provenance=True)
     t1 = time.perf_counter()
-    got = simulate_mosaik(model, mapping, models, scenario=scenario, duration=duration,
-                          record=record, provenance=True)
+    got = simulate_mosaik(
+        model, mapping, models, scenario=scenario, duration=duration, record=record, provenance=True
+    )
     t2 = time.perf_counter()
     steps = sum(-(-duration // p.timestep) for p in sea.processors)
     same = got.traces == want.traces and sorted(got.reads or [], key=repr) == sorted(
-        want.reads or [], key=repr)
+        want.reads or [], key=repr
+    )
     over = (t2 - t1 - (t1 - t0)) / steps * 1e6
-    print(f"{label:<34} {len(sea.processors):>3} LPs  inprocess {t1 - t0:7.2f} s  "
-          f"mosaik {t2 - t1:7.2f} s  {steps:>7} LP steps  "
-          f"overhead {over:7.1f} us/LP step  identical={same}")
+    print(
+        f"{label:<34} {len(sea.processors):>3} LPs  inprocess {t1 - t0:7.2f} s  "
+        f"mosaik {t2 - t1:7.2f} s  {steps:>7} LP steps  "
+        f"overhead {over:7.1f} us/LP step  identical={same}"
+    )
 
 
 def main() -> None:
@@ -52,9 +64,15 @@ def main() -> None:
     args = ap.parse_args()
     ros = ROOT / "examples" / "rrosace"
     for mapping in ("centralized", "fcc-reverse-order", "distributed"):
-        bench(f"R-ROSACE s1 {mapping}", str(ros / "model.yaml"),
-              str(ros / "mappings" / f"{mapping}.yaml"), str(ros / "models.py"),
-              args.rrosace_ms, ["flight_dynamics.vz"], 1)
+        bench(
+            f"R-ROSACE s1 {mapping}",
+            model=str(ros / "model.yaml"),
+            mapping=str(ros / "mappings" / f"{mapping}.yaml"),
+            models=str(ros / "models.py"),
+            duration=args.rrosace_ms,
+            record=["flight_dynamics.vz"],
+            scenario=1,
+        )
     from benchmarks.generate import generate
 
     model_text, mapping_text = generate(100, 8, seed=1)
@@ -63,8 +81,15 @@ def main() -> None:
         mapping = Path(tmp) / "mapping.yaml"
         model.write_text(model_text)
         mapping.write_text(mapping_text)
-        bench("generated 100 models / 8 LPs", str(model), str(mapping),
-              str(ROOT / "tests" / "mosaik_models.py"), args.generated_ms, [], None)
+        bench(
+            "generated 100 models / 8 LPs",
+            model=str(model),
+            mapping=str(mapping),
+            models=str(ROOT / "tests" / "mosaik_models.py"),
+            duration=args.generated_ms,
+            record=[],
+            scenario=None,
+        )
 
 
 if __name__ == "__main__":

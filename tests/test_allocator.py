@@ -8,7 +8,6 @@ import pytest
 
 from sla_sea.checker import check
 from sla_sea.model import (
-    CoincidenceConstraint,
     Dataflow,
     LatencyConstraint,
     Model,
@@ -21,7 +20,7 @@ from sla_sea.model import (
 
 pytest.importorskip("cvxpy")
 
-from sla_sea.allocator import (  # noqa: E402
+from sla_sea.allocator import (
     AllocationError,
     AllocationOptions,
     ConfigError,
@@ -29,10 +28,10 @@ from sla_sea.allocator import (  # noqa: E402
     parse_options,
     render_mapping,
 )
-from sla_sea.allocator.problem import candidate_timesteps, encode_constraint  # noqa: E402
-from sla_sea.allocator.verify import loads, traffic  # noqa: E402
-from sla_sea.cli import main  # noqa: E402
-from sla_sea.loader import load_sea, load_sla  # noqa: E402
+from sla_sea.allocator.problem import candidate_timesteps, encode_constraint
+from sla_sea.allocator.verify import loads, traffic
+from sla_sea.cli import main
+from sla_sea.loader import load_sea, load_sla
 
 ROOT = FsPath(__file__).resolve().parent.parent
 FIG9 = ROOT / "examples" / "fig9" / "model.yaml"
@@ -98,7 +97,7 @@ class TestFig9:
 class TestRRosace:
     @pytest.mark.parametrize("n", [1, 2, 3, 4])
     def test_balanced_allocation_is_verified(self, n: int) -> None:
-        """On exactly n processors the balanced mapping passes the checker, coincidences included."""
+        """On exactly n processors the balanced mapping passes the checker, coincidence too."""
         sla = load_sla(str(RROSACE))
         r = allocate(sla, n, objective="balance", exact=True)
         assert r.status == "optimal"
@@ -148,7 +147,8 @@ class TestRequirements:
     def test_load_bound_splits_the_models(self) -> None:
         """A load bound below the total load forces two processors, each within the bound."""
         models = tuple(
-            Model(f"m{i}", 10, cost=4.0, inputs=(Port("i"),), outputs=(Port("o"),)) for i in range(3)
+            Model(f"m{i}", 10, cost=4.0, inputs=(Port("i"),), outputs=(Port("o"),))
+            for i in range(3)
         )
         dfs = (Dataflow("m0", "o", "m1", "i"), Dataflow("m1", "o", "m2", "i"))
         sla = Sla("chain", "ms", models, dfs)
@@ -196,7 +196,7 @@ class TestRequirements:
 
 class TestEncoding:
     def test_fig9_coincidence_forbids_unequal_delays(self) -> None:
-        """With equal periods, Fig. 9's coincidence holds exactly when both hops have equal delay."""
+        """With equal periods, Fig. 9's coincidence holds exactly when both hops delay equally."""
         sla = load_sla(str(FIG9))
         enc = encode_constraint(sla, sla.constraints[0], (10,))
         assert enc.exact
@@ -254,7 +254,9 @@ class TestConfig:
 
 
 class TestCli:
-    def test_allocate_then_check(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+    def test_allocate_then_check(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
         """`sla allocate` writes a mapping that `sla-check` accepts (exit codes 0 and 0)."""
         out = tmp_path / "m.yaml"
         code = main(["allocate", str(FIG9), "--processors", "2", "--exact", "-o", str(out)])

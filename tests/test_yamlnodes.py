@@ -83,7 +83,7 @@ class TestScalars:
 
     def test_core_tags_are_honoured(self) -> None:
         """`!!str 10` is the string `10` and `!!int "7"` the integer 7."""
-        m = root_map("a: !!str 10\nb: !!int \"7\"\n")
+        m = root_map('a: !!str 10\nb: !!int "7"\n')
         assert scalar(m, "a").value == "10"
         assert scalar(m, "b").value == 7
 

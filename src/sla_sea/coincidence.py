@@ -226,39 +226,43 @@ def _violation(
 
 # --- `from:` groups: origin propagation -------------------------------------
 
-#: Per distinct origin, how it got there: (segment index, entry dataflow index;
-#: -1 when the segment starts at the source).
-_Back = tuple[int, int]
-
-
 #: A segment ending at some model, its read rules consumer side first, and the
 #: dataflows entering its first model as (rule, producer); () at the source.
 _Step = tuple[Segment, tuple[ReadRule, ...], tuple[tuple[ReadRule, str], ...]]
+
+#: What a model instance depends on: another ``(model, instant)``, or (an int)
+#: the source instance number ``k`` itself, for a segment starting at the source.
+_Dep = tuple[str, int] | int
 
 
 class OriginPropagator:
     """The origin instants of ``source`` reaching each model instance, memoised.
 
-    ``origins(t)`` maps every distinct origin instant reaching the consumer
-    instance at ``t`` along some simple path of the group to a back-pointer;
-    ``witness(t, o)`` rebuilds one such path and its trace. The cost of a call
-    is the number of new ``(model, instant)`` pairs it meets times the
-    dataflows entering them; pairs shared with earlier calls are free.
+    A set of origins is a bit set (a Python int): bit ``k`` stands for the
+    source instance ``offset + k * period``, so merging the sets of the
+    dataflows entering an instance is one ``|`` per dataflow. ``origins(t)``
+    lists the distinct origin instants reaching the consumer instance at
+    ``t``; ``witness(t, o)`` rebuilds one simple path delivering ``o`` by
+    following, backwards, any dependency whose set holds ``o``. A call costs
+    the ``(model, instant)`` pairs it meets for the first time times the
+    dataflows entering them; pairs met by earlier calls are free.
     """
 
     def __init__(self, sla: Sla, sea: Sea, dag: PathDag) -> None:
         self.dag = dag
-        rules = {
-            df: read_rule(sla, sea, df)
-            for segs in dag.segments.values()
-            for s in segs
-            for df in s.hops
-        }
-        rules.update({df: read_rule(sla, sea, df) for ins in dag.entries.values() for df in ins})
-        self.rules = rules
-        self._exits: dict[str, list[_Step]] = {}
-        for v, segs in dag.segments.items():
-            self._exits[v] = [
+        src = sla.model(dag.source)
+        self._src_offset = src.offset
+        self._src_period = src.period
+        rules: dict[Dataflow, ReadRule] = {}
+        for segs in dag.segments.values():
+            for seg in segs:
+                for df in seg.hops:
+                    rules[df] = read_rule(sla, sea, df)
+        for ins in dag.entries.values():
+            for df in ins:
+                rules[df] = read_rule(sla, sea, df)
+        self._exits: dict[str, list[_Step]] = {
+            v: [
                 (
                     seg,
                     tuple(rules[h] for h in reversed(seg.hops)),
@@ -268,7 +272,9 @@ class OriginPropagator:
                 )
                 for seg in segs
             ]
-        self._memo: dict[tuple[str, int], dict[int, _Back]] = {}
+            for v, segs in dag.segments.items()
+        }
+        self._memo: dict[tuple[str, int], int] = {}
 
     @property
     def states(self) -> int:
@@ -299,15 +305,28 @@ class OriginPropagator:
             latest[v] = best
         return latest[dag.consumer]
 
-    def origins(self, t: int) -> dict[int, _Back]:
-        """Distinct origin instants reaching the consumer instance at ``t``.
+    def origins(self, t: int) -> tuple[int, ...]:
+        """Distinct origin instants reaching the consumer instance at ``t``, oldest first.
 
         Raises:
             ValueError: a path reads an initial value at ``t`` (before ``steady_from``).
         """
+        mask = self._solve((self.dag.consumer, t))
+        out: list[int] = []
+        k = 0
+        while mask:
+            low = (mask & -mask).bit_length() - 1
+            k += low
+            out.append(self._src_offset + k * self._src_period)
+            mask >>= low + 1
+            k += 1
+        return tuple(out)
+
+    def _solve(self, root: tuple[str, int]) -> int:
         memo = self._memo
-        root = (self.dag.consumer, t)
-        pending: dict[tuple[str, int], list[tuple[_Back, tuple[str, int] | int]]] = {}
+        if root in memo:
+            return memo[root]
+        pending: dict[tuple[str, int], list[_Dep]] = {}
         stack = [root]
         while stack:
             key = stack[-1]
@@ -316,28 +335,24 @@ class OriginPropagator:
                 continue
             deps = pending.get(key)
             if deps is None:
-                deps = self._deps(key)
+                deps = [d for _, d in self._deps(key)]
                 pending[key] = deps
-                missing = [d for _, d in deps if isinstance(d, tuple) and d not in memo]
+                missing = [d for d in deps if isinstance(d, tuple) and d not in memo]
                 if missing:
                     stack.extend(missing)
                     continue
-            out: dict[int, _Back] = {}
-            for back, dep in deps:
-                if isinstance(dep, int):
-                    out.setdefault(dep, back)
-                else:
-                    for o in memo[dep]:
-                        out.setdefault(o, back)
-            memo[key] = out
+            mask = 0
+            for d in deps:
+                mask |= (1 << d) if isinstance(d, int) else memo[d]
+            memo[key] = mask
             del pending[key]
             stack.pop()
         return memo[root]
 
-    def _deps(self, key: tuple[str, int]) -> list[tuple[_Back, tuple[str, int] | int]]:
-        # An int dependency is an origin itself: the segment starts at the source.
+    def _deps(self, key: tuple[str, int]) -> list[tuple[tuple[int, int], _Dep]]:
+        """``((segment index, entry index or -1), dependency)`` of one model instance."""
         v, x = key
-        deps: list[tuple[_Back, tuple[str, int] | int]] = []
+        deps: list[tuple[tuple[int, int], _Dep]] = []
         for si, (_, back_rules, ins) in enumerate(self._exits[v]):
             y = x
             for r in back_rules:
@@ -346,7 +361,7 @@ class OriginPropagator:
                     raise ValueError(f"initial value read at {v}@{x}")
                 y = got
             if not ins:
-                deps.append(((si, -1), y))
+                deps.append(((si, -1), (y - self._src_offset) // self._src_period))
                 continue
             for ei, (r, p) in enumerate(ins):
                 z = r.read(y)
@@ -356,16 +371,28 @@ class OriginPropagator:
         return deps
 
     def witness(self, t: int, origin: int) -> Trace:
-        """One simple path bringing data of ``origin`` to the consumer at ``t``, traced."""
+        """One simple path bringing data of ``origin`` to the consumer at ``t``, traced.
+
+        Raises:
+            ValueError: ``origin`` does not reach the consumer instance at ``t``.
+        """
         dag = self.dag
+        k = (origin - self._src_offset) // self._src_period
+        key = (dag.consumer, t)
+        if not self._solve(key) >> k & 1:
+            raise ValueError(f"no path brings {dag.source}@{origin} to {dag.consumer}@{t}")
         hops: list[Dataflow] = []
         times: list[int] = [t]
-        key = (dag.consumer, t)
-        self.origins(t)
         while True:
             v, x = key
-            si, ei = self._memo[key][origin]
-            seg, back_rules, ins = self._exits[v][si]
+            # The first dependency holding the origin: the sets are exact, so
+            # it always leads on to the source.
+            (si, ei), dep = next(
+                (b, d)
+                for b, d in self._deps(key)
+                if (d == k if isinstance(d, int) else self._memo[d] >> k & 1)
+            )
+            seg, back_rules, _ = self._exits[v][si]
             y = x
             for h, r in zip(reversed(seg.hops), back_rules, strict=True):
                 got = r.read(y)
@@ -375,12 +402,10 @@ class OriginPropagator:
                 times.append(y)
             if ei < 0:
                 break
-            r, p = ins[ei]
-            z = r.read(y)
-            assert z is not None
+            assert isinstance(dep, tuple)
             hops.append(dag.entries[seg.entry][ei])
-            times.append(z)
-            key = (p, z)
+            times.append(dep[1])
+            key = dep
         hops.reverse()
         times.reverse()
         path = Path(tuple(hops))
@@ -434,17 +459,17 @@ def _check_from(
     t = steady
     for _ in range(count):
         origins = prop.origins(t)
-        spread = max(origins) - min(origins)
+        spread = origins[-1] - origins[0]
         max_spread = max(max_spread, spread)
         if spread > constraint.tolerance:
             violations += 1
             if first is None:
-                first = _from_violation(sea, prop, t, sorted(origins), spread)
+                first = _from_violation(sea, prop, t, origins, spread)
         t += consumer.period
     if first is not None:
         paths = tuple(tr.path for tr in first.traces)
     else:
-        paths = tuple(prop.witness(steady, o).path for o in sorted(prop.origins(steady)))
+        paths = tuple(prop.witness(steady, o).path for o in prop.origins(steady))
     return CoincidenceResult(
         constraint=constraint,
         paths=paths,
@@ -459,7 +484,7 @@ def _check_from(
 
 
 def _from_violation(
-    sea: Sea, prop: OriginPropagator, t: int, origins: list[int], spread: int
+    sea: Sea, prop: OriginPropagator, t: int, origins: tuple[int, ...], spread: int
 ) -> CoincidenceViolation:
     traces = tuple(prop.witness(t, o) for o in origins)
     return CoincidenceViolation(

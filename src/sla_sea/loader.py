@@ -67,17 +67,11 @@ _NAME: Final = r"[A-Za-z_][A-Za-z0-9_]*"
 _NAME_RE: Final = re.compile(rf"{_NAME}\Z")
 _ENDPOINT_RE: Final = re.compile(rf"({_NAME})(?:\.({_NAME}))?\Z")
 #: The common, well-formed dataflow in one match (a large model has tens of thousands).
-_DATAFLOW_RE: Final = re.compile(
-    rf"(\s*)({_NAME})\.({_NAME})\s*->(\s*)({_NAME})\.({_NAME})\s*\Z"
-)
+_DATAFLOW_RE: Final = re.compile(rf"(\s*)({_NAME})\.({_NAME})\s*->(\s*)({_NAME})\.({_NAME})\s*\Z")
 _ARROW: Final = "->"
-_NAME_HELP: Final = (
-    "names start with a letter or `_` and contain only letters, digits and `_`"
-)
+_NAME_HELP: Final = "names start with a letter or `_` and contain only letters, digits and `_`"
 #: YAML 1.1 reads these plain words as booleans or null (PyYAML's resolver).
-_YAML11_WORDS: Final = frozenset(
-    {"yes", "no", "on", "off", "true", "false", "null", "~", ""}
-)
+_YAML11_WORDS: Final = frozenset({"yes", "no", "on", "off", "true", "false", "null", "~", ""})
 _UNIT_ALIASES: Final = {
     "sec": "s",
     "second": "s",
@@ -156,7 +150,6 @@ def _names(names: Sequence[str], limit: int = _LIST_LIMIT) -> str:
     shown = ", ".join(f"`{n}`" for n in names[:limit])
     rest = len(names) - limit
     return shown + (f" and {rest} more" if rest > 0 else "")
-
 
 
 def _point(span: Span) -> Span:
@@ -549,6 +542,10 @@ class _Reader:
         if isinstance(node, YScalar) and node.tag in ("int", "float"):
             value = node.value
             assert isinstance(value, int | float)  # for mypy: the tag fixes the type
+            try:
+                value = float(value)
+            except OverflowError:  # an integer beyond the float range, e.g. 400 digits
+                value = math.inf
             if not math.isfinite(value) or value < 0:
                 self.report.error(
                     "E106",
@@ -558,7 +555,7 @@ class _Reader:
                     help=f"write {_code(_EXAMPLES.get(key, key + ': 1'))}",
                 )
                 return None
-            return float(value)
+            return value
         self.report.error(
             "E104",
             f"{what} must be a number, not {kind_name(node)}",
@@ -1144,9 +1141,7 @@ class _SlaLoader(_Reader):
             {p.name: p.span or key.span for p in outputs} if outputs is not None else None
         )
         cost = self.number(f.values["cost"], f"`cost` of `{name}`", "cost") if "cost" in f else None
-        kind = (
-            self.choice(f.values["kind"], f"`kind` of `{name}`", _KINDS) if "kind" in f else None
-        )
+        kind = self.choice(f.values["kind"], f"`kind` of `{name}`", _KINDS) if "kind" in f else None
         description = (
             self.string(f.values["description"], f"`description` of `{name}`")
             if "description" in f
@@ -1236,9 +1231,7 @@ class _SlaLoader(_Reader):
                         if out_names
                         else f"`{model}` declares no output ports"
                     )
-                self.report.error(
-                    "E202", message, key.span, "not an output port", help=help_text
-                )
+                self.report.error("E202", message, key.span, "not an output port", help=help_text)
                 continue
             parsed = _initial_value(value)
             if parsed is None:
@@ -1294,8 +1287,8 @@ class _SlaLoader(_Reader):
             if ep.port is None:
                 info = self.infos.get(ep.model)
                 ports = (
-                    info.outputs if ep is producer else info.inputs
-                ) if info is not None else None
+                    (info.outputs if ep is producer else info.inputs) if info is not None else None
+                )
                 direction = "output" if ep is producer else "input"
                 suggestion = (
                     f"; e.g. `{ep.model}.{next(iter(ports))}`" if ports and len(ports) == 1 else ""
@@ -1437,6 +1430,11 @@ class _SlaLoader(_Reader):
     ) -> Constraint | None:
         keys = {k.text: k for k, _ in body.entries if isinstance(k, YScalar)}
         where = f"constraint {index}"
+        given = next(
+            (v for k, v in body.entries if isinstance(k, YScalar) and k.text == "name"), None
+        )
+        if isinstance(given, YScalar) and given.tag == "str" and given.text.strip():
+            where = f"constraint `{given.text}`"
         if "latency" in keys and "coincidence" in keys:
             self.report.error(
                 "E217",
@@ -1574,7 +1572,10 @@ class _SlaLoader(_Reader):
         if "tolerance" in f:
             tolerance = (
                 self.integer(
-                    f.values["tolerance"], f"`tolerance` of {where}", "tolerance", minimum=0,
+                    f.values["tolerance"],
+                    f"`tolerance` of {where}",
+                    "tolerance",
+                    minimum=0,
                     time=True,
                 )
                 or 0
@@ -1765,7 +1766,10 @@ def _initial_value(node: YNode) -> Value | None:
             if not (isinstance(item, YScalar) and item.tag in ("int", "float")):
                 return None
             assert isinstance(item.value, int | float)
-            numbers.append(float(item.value))
+            try:
+                numbers.append(float(item.value))
+            except OverflowError:  # an integer beyond the float range
+                return None
         return tuple(numbers)
     return None
 
@@ -1828,9 +1832,7 @@ class _SeaLoader(_Reader):
         name_node = fields.get("sea")
         name = self.string(name_node, "`sea` (the mapping's name)") if name_node else None
         description_node = fields.get("description")
-        description = (
-            self.string(description_node, "`description`") if description_node else None
-        )
+        description = self.string(description_node, "`description`") if description_node else None
         processors: list[Processor] = []
         node = fields.get("processors")
         if node is not None:
@@ -1998,9 +2000,7 @@ class _SeaLoader(_Reader):
             v for m in order for v in (self.sla.model(m).period, self.sla.model(m).offset) if v
         )
         g = default_timestep(times)
-        notes = [
-            f"it does not divide the {w} {v} of `{m}` either" for m, w, v, _ in problems[1:6]
-        ]
+        notes = [f"it does not divide the {w} {v} of `{m}` either" for m, w, v, _ in problems[1:6]]
         if len(problems) > 6:
             notes.append(f"and {len(problems) - 6} more models")
         self.report.error(
@@ -2036,7 +2036,6 @@ def _bulk_allocation() -> Iterator[None]:
     finally:
         if enabled:
             gc.enable()
-
 
 
 def load_sla_text(text: str, file: str = "<model>", *, limits: LoadLimits = LoadLimits()) -> Sla:
@@ -2079,9 +2078,7 @@ def load_sla(path: str | os.PathLike[str], *, limits: LoadLimits = LoadLimits())
     return load_sla_text(text, file, limits=limits)
 
 
-def load_sea(
-    path: str | os.PathLike[str], sla: Sla, *, limits: LoadLimits = LoadLimits()
-) -> Sea:
+def load_sea(path: str | os.PathLike[str], sla: Sla, *, limits: LoadLimits = LoadLimits()) -> Sea:
     """Read the SEA in the mapping file at ``path``, checked against ``sla``.
 
     Raises:

@@ -518,8 +518,8 @@ def _key_text(key: YNode) -> str:
     return key.text if isinstance(key, YScalar) else "<complex key>"
 
 
-def _syntax_hint(problem: str) -> str | None:
-    if "tab" in problem:
+def _syntax_hint(problem: str, char: str) -> str | None:
+    if char == "\t" or "tab" in problem or "'\\t'" in problem:
         return "YAML forbids tabs for indentation; use spaces"
     if "mapping values are not allowed" in problem:
         return "quote a value that contains `: `, or check the indentation"
@@ -538,6 +538,14 @@ def _syntax_hint(problem: str) -> str | None:
     if "block sequence entries are not allowed" in problem:
         return "start the list on its own line, below the key, indented"
     return None
+
+
+def _char_at(text: str, mark: _Mark | None) -> str:
+    if mark is None:
+        return ""
+    lines = text.split("\n", mark.line + 1)
+    line = lines[mark.line] if mark.line < len(lines) else ""
+    return line[mark.column : mark.column + 1]
 
 
 def _offset_to_span(text: str, file: str, position: int) -> Span:
@@ -578,7 +586,7 @@ def _yaml_error(error: yaml.YAMLError, text: str, file: str) -> Diagnostic:
             span,
             problem,
             secondary=secondary,
-            help=_syntax_hint(problem),
+            help=_syntax_hint(problem, _char_at(text, mark)),
         )
     return _error("E101", f"invalid YAML: {_lower_first(str(error))}", Span.point(file))
 
@@ -602,7 +610,25 @@ def parse_document(text: str, file: str, *, max_nodes: int, max_depth: int) -> D
         yaml.AliasEvent: builder.alias,
     }
     documents = 0
-    parser = _Parser(text)
+    try:
+        parser = _Parser(text)
+    except UnicodeEncodeError as error:
+        # Only a ``str`` holding lone surrogates (e.g. read with
+        # ``errors="surrogateescape"``) gets here: it has no UTF-8 form to parse.
+        line = text.count("\n", 0, error.start) + 1
+        column = error.start - (text.rfind("\n", 0, error.start) + 1) + 1
+        return Document(
+            None,
+            (
+                _error(
+                    "E100",
+                    f"text is not valid Unicode: lone surrogate U+{ord(text[error.start]):04X}",
+                    Span.point(file, line, column),
+                    "not a character",
+                    help="save the file as UTF-8",
+                ),
+            ),
+        )
     try:
         while (event := parser.get_event()) is not None:
             handler = handlers.get(type(event))

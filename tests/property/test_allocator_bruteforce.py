@@ -33,8 +33,8 @@ from sla_sea.model import (
 
 pytest.importorskip("cvxpy")
 
-from sla_sea.allocator import allocate  # noqa: E402
-from sla_sea.allocator.verify import max_load, traffic  # noqa: E402
+from sla_sea.allocator import allocate
+from sla_sea.allocator.verify import max_load, traffic
 
 pytestmark = pytest.mark.property
 
@@ -105,7 +105,9 @@ def brute_force(sla: Sla, processors: int) -> list[Sea]:
     names = sla.model_names
     out: list[Sea] = []
     for assign in itertools.product(range(processors), repeat=len(names)):
-        groups = [[m for m, a in zip(names, assign, strict=True) if a == p] for p in range(processors)]
+        groups = [
+            [m for m, a in zip(names, assign, strict=True) if a == p] for p in range(processors)
+        ]
         groups = [g for g in groups if g]
         for orders in itertools.product(*(itertools.permutations(g) for g in groups)):
             sea = Sea(

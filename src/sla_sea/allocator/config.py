@@ -108,8 +108,8 @@ def _groups(value: Any, key: str, problems: list[str]) -> tuple[tuple[str, ...],
 
 
 def _number(value: Any, key: str, problems: list[str], *, integer: bool = False) -> Any:
-    ok_types: tuple[type, ...] = (int,) if integer else (int, float)
-    if isinstance(value, bool) or not isinstance(value, ok_types) or value <= 0:
+    wrong_type = isinstance(value, bool) or not isinstance(value, int | float)
+    if wrong_type or (integer and not isinstance(value, int)) or value <= 0:
         kind = "a positive integer" if integer else "a positive number"
         problems.append(f"`{key}` must be {kind}, not `{value!r}`")
         return None

@@ -24,7 +24,6 @@ from math import gcd, lcm
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.coincidence import group_paths
 from sla_sea.model import (
-    CoincidenceConstraint,
     Constraint,
     Dataflow,
     LatencyConstraint,
@@ -57,7 +56,9 @@ def model_grain(sla: Sla, model: str) -> int:
     return gcd(m.period, m.offset) if m.offset else m.period
 
 
-def candidate_timesteps(sla: Sla, fixed: Iterable[int] = ()) -> tuple[tuple[int, ...], tuple[int, ...]]:
+def candidate_timesteps(
+    sla: Sla, fixed: Iterable[int] = ()
+) -> tuple[tuple[int, ...], tuple[int, ...]]:
     """``(closure, candidates)``: the timesteps the gcd rule can produce, and those plus ``fixed``.
 
     The gcd rule gives a processor the gcd of its models' grains, so the values
@@ -71,7 +72,7 @@ def candidate_timesteps(sla: Sla, fixed: Iterable[int] = ()) -> tuple[tuple[int,
 
 
 def delay_domain(sla: Sla, df: Dataflow, candidates: Sequence[int]) -> tuple[int, ...]:
-    """The delays ``df`` can have: 0 (same processor, before) and each feasible producer timestep."""
+    """The delays ``df`` can have: 0 (same processor, before), each feasible producer timestep."""
     g = model_grain(sla, df.producer)
     remote = tuple(t for t in candidates if g % t == 0)
     return ((0,) if df.producer != df.consumer else ()) + remote
@@ -209,7 +210,9 @@ def encode_constraint(
     patterns: list[tuple[int | None, ...]] = []
 
     def covered(k: tuple[int, ...]) -> bool:
-        return any(all(p is None or p == v for p, v in zip(pat, k, strict=True)) for pat in patterns)
+        return any(
+            all(p is None or p == v for p, v in zip(pat, k, strict=True)) for pat in patterns
+        )
 
     def all_forbidden(pat: tuple[int | None, ...]) -> bool:
         free = [domains[i] if v is None else (v,) for i, v in enumerate(pat)]
@@ -323,17 +326,25 @@ def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str
         if m not in known:
             problems.append(f"pinned model `{m}` is not in the SLA")
         if p not in procs:
-            problems.append(f"`{m}` is pinned to `{p}`, which is not one of {', '.join(processors)}")
+            problems.append(
+                f"`{m}` is pinned to `{p}`, which is not one of {', '.join(processors)}"
+            )
     for key, groups in (("together", opts.together), ("apart", opts.apart)):
         for g in groups:
-            problems.extend(f"`{key}` names `{m}`, which is not in the SLA" for m in g if m not in known)
+            problems.extend(
+                f"`{key}` names `{m}`, which is not in the SLA" for m in g if m not in known
+            )
     for p, t in opts.timesteps.items():
         if p not in procs:
-            problems.append(f"timestep given for `{p}`, which is not one of {', '.join(processors)}")
+            problems.append(
+                f"timestep given for `{p}`, which is not one of {', '.join(processors)}"
+            )
         elif t <= 0:
             problems.append(f"timestep of `{p}` must be positive")
     if opts.exact and len(processors) > len(known):
-        problems.append(f"exactly {len(processors)} processors cannot be used by {len(known)} models")
+        problems.append(
+            f"exactly {len(processors)} processors cannot be used by {len(known)} models"
+        )
     if problems:
         raise AllocationError("; ".join(problems))
 
@@ -481,12 +492,15 @@ def build_problem(
         if a not in producer_ts:
             mdom = [t for t in cands if grains[a] % t == 0]
             producer_ts[a] = {t: milp.var(f"ts_of[{a}]={t}") for t in mdom}
-            milp.add({v: 1.0 for v in producer_ts[a].values()}, 1, 1, f"one_ts_of[{a}]")
+            milp.add(dict.fromkeys(producer_ts[a].values(), 1.0), 1, 1, f"one_ts_of[{a}]")
             for t, v in producer_ts[a].items():
                 for p in processors:
                     if (p, t) in z:
                         milp.add(
-                            {v: 1.0, x[(a, p)]: -1.0, z[(p, t)]: -1.0}, -1, None, f"ts_of[{a},{p},{t}]"
+                            {v: 1.0, x[(a, p)]: -1.0, z[(p, t)]: -1.0},
+                            -1,
+                            None,
+                            f"ts_of[{a},{p},{t}]",
                         )
                     else:
                         milp.add({v: 1.0, x[(a, p)]: 1.0}, None, 1, f"ts_of[{a},{p},{t}]")
@@ -498,9 +512,15 @@ def build_problem(
             bef: dict[int, float] = {r: 1.0} if k[0] == a else {r: -1.0}
             bef_const = 0.0 if k[0] == a else 1.0
             milp.add({bvar: 1.0, **{v: -c for v, c in same[k].items()}}, None, 0, f"d0<=same[{df}]")
-            milp.add({bvar: 1.0, **{v: -c for v, c in bef.items()}}, None, bef_const, f"d0<=bef[{df}]")
             milp.add(
-                {bvar: 1.0, **{v: -c for v, c in same[k].items()}, **{v: -c for v, c in bef.items()}},
+                {bvar: 1.0, **{v: -c for v, c in bef.items()}}, None, bef_const, f"d0<=bef[{df}]"
+            )
+            milp.add(
+                {
+                    bvar: 1.0,
+                    **{v: -c for v, c in same[k].items()},
+                    **{v: -c for v, c in bef.items()},
+                },
                 bef_const - 1,
                 None,
                 f"d0>=[{df}]",
@@ -556,7 +576,12 @@ def build_problem(
     if total_load > 0:
         lmax = milp.var("max_load", binary=False, upper=total_load)
         for p in processors:
-            milp.add({lmax: 1.0, **{x[(m, p)]: -loads[m] for m in models if loads[m]}}, 0, None, f"max_load>=load[{p}]")
+            milp.add(
+                {lmax: 1.0, **{x[(m, p)]: -loads[m] for m in models if loads[m]}},
+                0,
+                None,
+                f"max_load>=load[{p}]",
+            )
     # Last tie-break: keep pairs in the SLA's declaration order where it costs nothing.
     tertiary = (1e-9 if opts.objective == "balance" else 0.1) / (len(order) + 1.0)
     for r in order.values():

@@ -9,8 +9,11 @@ imported here only, on demand, so that checking never pays for it.
 
 from __future__ import annotations
 
+import contextlib
+import math
 import sys
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -36,9 +39,7 @@ INFEASIBLE = "infeasible"  # proven: no mapping satisfies every requirement
 UNKNOWN = "unknown"  # no verified mapping yet (time limit or Ctrl-C)
 ERROR = "error"  # the solver failed
 
-MISSING_SUPPORT_MESSAGE = (
-    "the allocator needs cvxpy with HiGHS: pip install 'sla_sea[allocate]'"
-)
+MISSING_SUPPORT_MESSAGE = "the allocator needs cvxpy with HiGHS: pip install 'sla_sea[allocate]'"
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,9 +104,9 @@ def _swallow_highs_banner() -> None:
     sys.stdout.flush()
     saved = os.dup(1)
     try:
-        with open(os.devnull, "w") as null:  # noqa: PTH123 - a file descriptor is needed
+        with open(os.devnull, "w") as null:
             os.dup2(null.fileno(), 1)
-            highspy.Highs()
+            highspy.Highs()  # type: ignore[no-untyped-call]
     finally:
         os.dup2(saved, 1)
         os.close(saved)
@@ -120,15 +121,14 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
     try:
         import cvxpy as cp  # noqa: PLC0415 - heavy, and only the allocator needs it
         import numpy as np  # noqa: PLC0415
-        import scipy.sparse as sp  # noqa: PLC0415
+        import scipy.sparse as sp  # type: ignore[import-untyped]  # noqa: PLC0415
     except ImportError as exc:
         raise AllocationError(MISSING_SUPPORT_MESSAGE) from exc
-    if "HIGHS" not in cp.installed_solvers():
+    if "HIGHS" not in cp.installed_solvers():  # type: ignore[no-untyped-call]
         raise AllocationError(MISSING_SUPPORT_MESSAGE)
-    try:
+    # Without a usable stdout descriptor (e.g. captured), the banner is harmless.
+    with contextlib.suppress(OSError):
         _swallow_highs_banner()
-    except OSError:
-        pass  # no usable stdout descriptor (e.g. captured): the banner is harmless
     n = len(milp.names)
     rows_i: list[int] = []
     cols: list[int] = []
@@ -186,7 +186,10 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
         opts["time_limit"] = max(float(time_limit), 0.01)
     start = time.perf_counter()
     try:
-        prob.solve(solver=cp.HIGHS, **opts)
+        with warnings.catch_warnings():
+            # cvxpy warns "may be inaccurate" at a time limit; the status says it already.
+            warnings.simplefilter("ignore", UserWarning)
+            prob.solve(solver=cp.HIGHS, **opts)  # type: ignore[no-untyped-call]
     except KeyboardInterrupt:
         return MilpOutcome("interrupted", None, None, None, time.perf_counter() - start, True)
     except cp.error.SolverError as exc:
@@ -210,7 +213,7 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
         full[ix] = np.asarray(v.value).ravel()
     values = tuple(float(v) for v in full)
     objective = float(prob.value) + milp.constant if prob.value is not None else None
-    if gap is not None and (gap != gap or gap > 1e30):  # NaN/inf: no bound
+    if gap is not None and (math.isnan(gap) or gap > 1e30):  # NaN/inf: no bound
         gap = None
     return MilpOutcome(status, values, objective, None if gap is None else float(gap), seconds)
 
@@ -361,7 +364,9 @@ def allocate_with(
         loop.interrupted = True
     last = loop.last
     if sea is not None:
-        gap = 0.0 if status == OPTIMAL and last and last.gap is None else (last.gap if last else None)
+        gap = (
+            0.0 if status == OPTIMAL and last and last.gap is None else (last.gap if last else None)
+        )
         value = primary_value(sla, sea, opts.objective, near)
         rd = distance(near, sea) if near is not None else None
         note = "interrupted; best verified mapping so far" if loop.interrupted else ""
@@ -387,8 +392,14 @@ def allocate_with(
             message=f"{why} before a verified mapping was found",
         )
     if status == ERROR:
-        msg = last.message if last and last.message else f"solver status {last.status if last else '?'}"
-        return result(ERROR, sea=None, objective_value=None, gap=None, message=f"solver failure: {msg}")
+        msg = (
+            last.message
+            if last and last.message
+            else f"solver status {last.status if last else '?'}"
+        )
+        return result(
+            ERROR, sea=None, objective_value=None, gap=None, message=f"solver failure: {msg}"
+        )
     conflict: tuple[str, ...] = ()
     minimal = True
     message = "no mapping satisfies every requirement"

@@ -37,19 +37,15 @@ def verify(problem: AllocationProblem, sea: Sea) -> Verdict:
     report = check(sub, sea)
     cuts: list[tuple[str, NoGood]] = []
     for enc in problem.encodings:
-        res = next((r for r in report.constraints if r.constraint.name == enc.constraint.name), None)
+        res = next(
+            (r for r in report.constraints if r.constraint.name == enc.constraint.name), None
+        )
         if res is None or res.ok:
             continue
         hops = constraint_hops(enc.paths)
-        cuts.append(
-            (enc.constraint.name, tuple((h, read_rule(sla, sea, h).delay) for h in hops))
-        )
+        cuts.append((enc.constraint.name, tuple((h, read_rule(sla, sea, h).delay) for h in hops)))
     checked = {r.constraint.name for r in report.constraints}
-    errors = tuple(
-        d.message
-        for d in report.diagnostics
-        if d.code == "E304"
-    ) + tuple(
+    errors = tuple(d.message for d in report.diagnostics if d.code == "E304") + tuple(
         f"constraint `{e.constraint.name}` could not be analysed"
         for e in problem.encodings
         if e.constraint.name not in checked

@@ -53,7 +53,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
     p.add_argument("--time-limit", type=float, metavar="SECONDS", help="solver time budget")
     p.add_argument("--config", metavar="FILE", help="allocation options file (allocation.yaml)")
-    p.add_argument("--near", metavar="MAPPING", help="repair: the valid mapping closest to this one")
+    p.add_argument(
+        "--near", metavar="MAPPING", help="repair: the valid mapping closest to this one"
+    )
     p.add_argument("--sea-name", help="name of the generated SEA")
     p.add_argument("-o", "--output", help="write the mapping here (default: stdout)")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the outcome line")

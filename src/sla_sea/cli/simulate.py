@@ -152,7 +152,9 @@ def run(args: argparse.Namespace) -> int:
             result = simulate(sla, sea, impls, duration=duration, record=record)
     except ImplementationError as exc:
         return _fail(str(exc))
-    except ImportError as exc:
+    except (ImportError, RuntimeError) as exc:
+        # RuntimeError: the mosaik engine's own failures (missing mosaik,
+        # a processor process that died), already worded for the user.
         return _fail(str(exc))
     except ValueError as exc:
         return _fail(str(exc))

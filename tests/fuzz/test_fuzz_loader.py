@@ -1,0 +1,115 @@
+"""Fuzzing the library boundary: ``load_sla_text``/``load_sea_text`` then ``check``.
+
+Law: for every input, either a report comes back, or ``LoadError`` is raised
+and every one of its diagnostics has a file, a line and a message. No other
+exception, no hang. Inputs are mutations of the bundled examples, documents of
+the right shape with wrong values, and documents of the wrong shape
+(``tests/fuzz/strategies.py``).
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from sla_sea.diagnostics import LoadError
+from sla_sea.loader import load_sea_text, load_sla_text
+from tests.fuzz.harness import deadline, run_library
+from tests.fuzz.strategies import EXAMPLE_SETS, MUTATIONS, TEXTS, Mutation, Rng, cases
+
+FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _codes(exc: pytest.ExceptionInfo[LoadError]) -> set[str]:
+    return {d.code for d in exc.value.diagnostics}
+
+
+class TestFuzzLibrary:
+    @FUZZ
+    @given(cases())
+    def test_any_input_gives_a_report_or_located_errors(self, pair: tuple[str, str]) -> None:
+        """Any generated pair loads and checks, or is refused with located diagnostics."""
+        model, mapping = pair
+        with deadline():
+            run_library(model, mapping)
+
+    @pytest.mark.parametrize("mutation", MUTATIONS, ids=lambda m: m.__name__)
+    def test_each_mutation_of_each_example(self, mutation: Mutation) -> None:
+        """Every mutation family, applied to every bundled file, keeps the property."""
+        refused = 0
+        for model_rel, maps in EXAMPLE_SETS:
+            for seed in range(3):
+                rng = Rng(random.Random(seed))
+                with deadline():
+                    if run_library(mutation(TEXTS[model_rel], rng), TEXTS[maps[0]]) is None:
+                        refused += 1
+                for m in maps:
+                    with deadline():
+                        if run_library(TEXTS[model_rel], mutation(TEXTS[m], rng)) is None:
+                            refused += 1
+        assert refused >= 0  # the property is checked inside run_library
+
+    def test_unmutated_examples_load_and_check(self) -> None:
+        """The bundled examples themselves pass the harness with a report, never refused."""
+        for model_rel, maps in EXAMPLE_SETS:
+            for m in maps:
+                assert run_library(TEXTS[model_rel], TEXTS[m]) is not None
+
+
+class TestFuzzRegressions:
+    """Tracebacks the fuzzer found, each fixed where the bug was."""
+
+    def test_lone_surrogate_in_text_is_e100(self) -> None:
+        """A ``str`` with a lone surrogate (no UTF-8 form) is E100 at its position, not a crash.
+
+        Found by the fuzzer: libyaml's parser raised ``UnicodeEncodeError``
+        (fixed in ``yamlnodes.parse_document``).
+        """
+        with pytest.raises(LoadError) as exc:
+            load_sla_text("sla: x\ntime_unit: ms\nmodels: {A\udcff: {period: 10}}\n", "m.yaml")
+        (d,) = exc.value.diagnostics
+        assert d.code == "E100"
+        assert d.span is not None
+        assert (d.span.file, d.span.line, d.span.column) == ("m.yaml", 3, 12)
+        assert "U+DCFF" in d.message
+
+    def test_integer_beyond_float_range_as_cost_is_e106(self) -> None:
+        """A 400-digit ``cost`` is out of range (E106), not an ``OverflowError``.
+
+        Found by the fuzzer (``huge_number``): ``math.isfinite`` on a huge
+        int overflowed (fixed in ``loader._Reader.number``).
+        """
+        big = "9" * 400
+        text = f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: 10, cost: {big}}}}}\n"
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "m.yaml")
+        assert _codes(exc) == {"E106"}
+        assert exc.value.diagnostics[0].span is not None
+        assert exc.value.diagnostics[0].span.line == 3
+
+    def test_integer_beyond_float_range_in_initial_list_is_e216(self) -> None:
+        """A 400-digit number in an initial list is E216, not an ``OverflowError`` (same fix)."""
+        big = "9" * 400
+        text = (
+            "sla: x\ntime_unit: ms\n"
+            f"models: {{A: {{period: 10, outputs: [t], initial: {{t: [1, {big}]}}}}}}\n"
+        )
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "m.yaml")
+        assert _codes(exc) == {"E216"}
+
+    def test_negative_huge_cost_is_e106(self) -> None:
+        """A huge negative integer ``cost`` is E106 too (it is below 0 and not finite)."""
+        text = f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: 10, cost: -{'9' * 400}}}}}\n"
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "m.yaml")
+        assert _codes(exc) == {"E106"}
+
+    def test_mapping_of_fig9_survives_a_surrogate(self) -> None:
+        """The mapping loader shares the fix: a surrogate in a mapping is E100."""
+        sla = load_sla_text(TEXTS["examples/fig9/model.yaml"], "m.yaml")
+        with pytest.raises(LoadError) as exc:
+            load_sea_text("sea: s\nprocessors: {lp1: [A, B, C]}\n# \udc80\n", sla, "p.yaml")
+        assert _codes(exc) == {"E100"}
