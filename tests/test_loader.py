@@ -943,6 +943,18 @@ class TestConstraints:
         ]
         assert where(diagnostics[0]) == (MODEL, *at(text, "diff, zz"))
 
+    def test_empty_inputs(self) -> None:
+        """An empty `inputs` filter would keep no path, so it is refused."""
+        text = with_constraints("  - coincidence: C\n    from: A\n    inputs: []\n")
+        assert only(errors(text), "E211").message == "`inputs` of constraint 1 lists no input port"
+
+    def test_paths_as_lists_of_dataflows(self) -> None:
+        """Each path of a group may be given as a list of dataflows."""
+        text = with_constraints("  - coincidence: C\n    paths: [[A.t -> C.a], [B.t -> C.b]]\n")
+        constraint = load_sla_text(text, MODEL).constraints[0]
+        assert isinstance(constraint, CoincidenceConstraint)
+        assert [p.full_label for p in constraint.paths] == ["A.t -> C.a", "B.t -> C.b"]
+
     def test_from_is_consumer(self) -> None:
         """The source of a `from` group is not the consumer."""
         text = with_constraints("  - coincidence: C\n    from: C\n")
@@ -1208,11 +1220,8 @@ class TestPerformance:
         return "\n".join(lines) + "\n"
 
     def test_large_model(self) -> None:
-        """10,000 models and 40,000 dataflows load in seconds of CPU time."""
+        """10,000 models and 40,000 dataflows load completely (timing: benchmarks/)."""
         text = self.big_model(10_000)
-        start = time.process_time()
         sla: Sla = load_sla_text(text, MODEL)
-        elapsed = time.process_time() - start
         assert len(sla.dataflows) == 40_000
-        # The target is well under 2 s; the bound leaves room for loaded CI machines.
-        assert elapsed < 4.0
+        assert sla.feeding("m0", "i3") is not None

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from sla_sea.coincidence import DEFAULT_MAX_PATHS, CoincidenceResult, check_coincidence
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
+from sla_sea.graph import GraphIndex, graph_index
 from sla_sea.latency import (
     DEFAULT_MAX_INSTANCES,
     PathLatency,
@@ -113,6 +114,7 @@ def check(
     results: list[LatencyResult | CoincidenceResult] = []
     limits: list[Diagnostic] = []
     paths: list[PathLatency] = []
+    index: GraphIndex | None = None
     for c in sla.constraints:
         try:
             if isinstance(c, LatencyConstraint):
@@ -120,6 +122,8 @@ def check(
                 paths.append(res.latency)
                 results.append(res)
             else:
+                if c.source is not None and index is None:
+                    index = graph_index(sla)  # once, shared by every `from:` group
                 cres = check_coincidence(
                     sla,
                     sea,
@@ -127,6 +131,7 @@ def check(
                     hyperperiod=h,
                     max_instances=opts.max_instances,
                     max_paths=opts.max_paths,
+                    index=index,
                 )
                 results.append(cres)
                 if c.source is None:

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from math import lcm
 
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
-from sla_sea.graph import PathDag, PathLimitError, Segment, path_dag, simple_paths
+from sla_sea.graph import GraphIndex, PathDag, PathLimitError, Segment, path_dag, simple_paths
 from sla_sea.latency import (
     DEFAULT_MAX_INSTANCES,
     Instance,
@@ -140,8 +140,12 @@ def check_coincidence(
     hyperperiod: int,
     max_instances: int = DEFAULT_MAX_INSTANCES,
     max_paths: int = DEFAULT_MAX_PATHS,
+    index: GraphIndex | None = None,
 ) -> CoincidenceResult:
     """Evaluate ``constraint`` over one steady-state window of its paths.
+
+    ``index`` (:func:`sla_sea.graph.graph_index`) shares the graph preparation
+    between the ``from:`` groups of one SLA; without it each builds its own.
 
     Counts are scaled to one ``hyperperiod`` of the whole system (the pattern
     of the group repeats with the lcm of its own periods, which divides it).
@@ -158,6 +162,7 @@ def check_coincidence(
             hyperperiod=hyperperiod,
             max_instances=max_instances,
             max_segments=max_paths,
+            index=index,
         )
     paths = group_paths(sla, constraint, max_paths=max_paths)
     consumer = sla.model(constraint.consumer)
@@ -420,6 +425,7 @@ def _check_from(
     hyperperiod: int,
     max_instances: int,
     max_segments: int,
+    index: GraphIndex | None,
 ) -> CoincidenceResult:
     assert constraint.source is not None
     label = Label(constraint.span, "constraint declared here") if constraint.span else None
@@ -430,6 +436,7 @@ def _check_from(
             constraint.consumer,
             inputs=constraint.inputs,
             max_segments=max_segments,
+            index=index,
         )
     except PathLimitError as exc:
         raise AnalysisLimitError(

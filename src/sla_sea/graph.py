@@ -189,15 +189,37 @@ class PathDag:
     count: int
 
 
-def _bfs(start: str, step: Mapping[str, list[str]]) -> set[str]:
-    seen = {start}
-    stack = [start]
-    while stack:
-        for w in step.get(stack.pop(), ()):
-            if w not in seen:
-                seen.add(w)
-                stack.append(w)
-    return seen
+@dataclass(frozen=True, slots=True)
+class GraphIndex:
+    """Facts about one SLA's graph shared by every path query on it (built in O(V + E)).
+
+    ``level`` is the longest-path depth of a model's strongly connected
+    component in the condensation DAG: every model on a path ``S -> ... -> C``
+    has a level between those of ``S`` and ``C``, which bounds a search.
+    """
+
+    rank: Mapping[str, int]
+    level: Mapping[str, int]
+
+
+def graph_index(sla: Sla) -> GraphIndex:
+    """Declaration rank and condensation level of every model."""
+    names = sla.model_names
+    succ = {m: [df.consumer for df in sla.outputs_of(m)] for m in names}
+    comps = strongly_connected_components(names, succ)
+    comp_of = {m: i for i, comp in enumerate(comps) for m in comp}
+    level = [0] * len(comps)
+    # Tarjan lists components sinks first: walk them sources first.
+    for i in range(len(comps) - 1, -1, -1):
+        for m in comps[i]:
+            for w in succ[m]:
+                j = comp_of[w]
+                if j != i and level[j] < level[i] + 1:
+                    level[j] = level[i] + 1
+    return GraphIndex(
+        rank={m: i for i, m in enumerate(names)},
+        level={m: level[comp_of[m]] for m in names},
+    )
 
 
 def _segments_in(
@@ -239,11 +261,14 @@ def path_dag(
     *,
     inputs: Collection[str] | None = None,
     max_segments: int = 100_000,
+    index: GraphIndex | None = None,
 ) -> PathDag:
     """Factor the simple paths ``source -> consumer`` through strongly connected components.
 
     ``inputs`` keeps only the paths whose last hop enters one of those ports
-    of the consumer (as :func:`simple_paths`).
+    of the consumer (as :func:`simple_paths`). ``index`` (from
+    :func:`graph_index`) lets many queries on one SLA share the O(V + E)
+    preparation; each query then costs the models between source and consumer.
 
     Raises:
         PathLimitError: one component has more than ``max_segments`` simple segments.
@@ -251,34 +276,55 @@ def path_dag(
     empty = PathDag(source, consumer, {}, {}, (), frozenset(), 0)
     if source == consumer or not sla.has_model(source) or not sla.has_model(consumer):
         return empty
-    # A simple path enters the source never and leaves the consumer never: drop
-    # those dataflows, and the last hops the `inputs` filter excludes.
-    edges = [
-        df
-        for df in sla.dataflows
-        if df.consumer != source
-        and df.producer not in (consumer, df.consumer)
-        and (df.consumer != consumer or inputs is None or df.input in inputs)
-    ]
-    fwd: dict[str, list[str]] = {}
-    bwd: dict[str, list[str]] = {}
-    for df in edges:
-        fwd.setdefault(df.producer, []).append(df.consumer)
-        bwd.setdefault(df.consumer, []).append(df.producer)
-    keep = _bfs(source, fwd) & _bfs(consumer, bwd)
-    if consumer not in keep:
+    index = index or graph_index(sla)
+    top = index.level[consumer]
+    # A simple path enters the source never and leaves the consumer never, and
+    # uses no self-loop: those dataflows are left out, and so are the last hops
+    # the `inputs` filter excludes.
+    fwd = {source}
+    stack = [source]
+    while stack:
+        m = stack.pop()
+        for df in sla.outputs_of(m):
+            w = df.consumer
+            if w not in fwd and w != source and index.level[w] <= top:
+                fwd.add(w)
+                if w != consumer:
+                    stack.append(w)
+    if consumer not in fwd:
         return empty
-    edges = [df for df in edges if df.producer in keep and df.consumer in keep]
+    keep = {consumer}
+    stack = [consumer]
+    while stack:
+        m = stack.pop()
+        for df in sla.inputs_of(m):
+            p = df.producer
+            if m == consumer and inputs is not None and df.input not in inputs:
+                continue
+            if p not in keep and p in fwd and p != consumer:
+                keep.add(p)
+                if p != source:
+                    stack.append(p)
+    rank = index.rank
+    nodes = sorted(keep, key=rank.__getitem__)
     succ: dict[str, list[Dataflow]] = {}
-    for df in edges:
-        succ.setdefault(df.producer, []).append(df)
-    nodes = [m for m in sla.model_names if m in keep]
+    edges: list[Dataflow] = []
+    for m in nodes:
+        if m == consumer:
+            continue
+        for df in sla.outputs_of(m):
+            w = df.consumer
+            if w not in keep or w in (source, m):
+                continue
+            if w == consumer and inputs is not None and df.input not in inputs:
+                continue
+            edges.append(df)
+            succ.setdefault(m, []).append(df)
     comps = strongly_connected_components(
         nodes, {m: [df.consumer for df in succ.get(m, [])] for m in nodes}
     )
     comps.reverse()  # topological: the source's component first
     comp_of = {m: i for i, comp in enumerate(comps) for m in comp}
-    rank = {m: i for i, m in enumerate(nodes)}
     into: dict[str, list[Dataflow]] = {}
     for df in edges:
         if comp_of[df.producer] != comp_of[df.consumer]:

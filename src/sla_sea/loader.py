@@ -760,7 +760,10 @@ class _PathReader:
             hops.append(hop)
         if simple and not self._simple(parsed, locate):
             return None
-        return Path(tuple(hops), span=whole)
+        # Keep the user's spelling (normalised): it is the path's name in reports,
+        # and its ports tell apart paths that differ only by a hop's dataflow.
+        written = " -> ".join(f"{ep.model}.{ep.port}" if ep.port else ep.model for ep in parsed)
+        return Path(tuple(hops), span=whole, text=written)
 
     def _roles(
         self, parsed: list[_Endpoint], infos: list[_ModelInfo], locate: Locate
@@ -1721,6 +1724,15 @@ class _SlaLoader(_Reader):
             return None
         seq = self.sequence(node, f"`inputs` of {where}", "inputs: [a, b]")
         if seq is None:
+            return False
+        if not seq.items:
+            self.report.error(
+                "E211",
+                f"`inputs` of {where} lists no input port",
+                seq.span,
+                "empty filter",
+                help="list input ports of the consumer, or remove `inputs` to keep every path",
+            )
             return False
         ok = True
         names: list[str] = []

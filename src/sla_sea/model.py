@@ -89,6 +89,8 @@ class Path:
 
     hops: tuple[Dataflow, ...]
     span: Span | None = None
+    #: How the path was written (``A -> B.x -> C``), if it was; its display name.
+    text: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not self.hops:
@@ -109,7 +111,9 @@ class Path:
 
     @property
     def label(self) -> str:
-        """``A -> B -> C``, with ports where a hop would otherwise be ambiguous."""
+        """The path as written, else ``A -> B -> C`` (see :meth:`full_label` for ports)."""
+        if self.text is not None:
+            return self.text
         parts = [self.hops[0].producer]
         for hop in self.hops:
             parts.append(hop.consumer)

@@ -133,7 +133,7 @@ GARBAGE: tuple[bytes, ...] = (
     b"{{{{{{{{",
     b"]]]]",
     b"&a [*a]",
-    b"\x85\u2028".decode("latin-1").encode("utf-8"),
+    b"\xc2\x85\\u2028",
 )
 
 _REFERENCE = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")

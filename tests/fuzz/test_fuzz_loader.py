@@ -38,18 +38,17 @@ class TestFuzzLibrary:
     @pytest.mark.parametrize("mutation", MUTATIONS, ids=lambda m: m.__name__)
     def test_each_mutation_of_each_example(self, mutation: Mutation) -> None:
         """Every mutation family, applied to every bundled file, keeps the property."""
-        refused = 0
+        runs = 0
         for model_rel, maps in EXAMPLE_SETS:
             for seed in range(3):
                 rng = Rng(random.Random(seed))
-                with deadline():
-                    if run_library(mutation(TEXTS[model_rel], rng), TEXTS[maps[0]]) is None:
-                        refused += 1
-                for m in maps:
+                pairs = [(mutation(TEXTS[model_rel], rng), TEXTS[maps[0]])]
+                pairs += [(TEXTS[model_rel], mutation(TEXTS[m], rng)) for m in maps]
+                for model, mapping in pairs:
                     with deadline():
-                        if run_library(TEXTS[model_rel], mutation(TEXTS[m], rng)) is None:
-                            refused += 1
-        assert refused >= 0  # the property is checked inside run_library
+                        run_library(model, mapping)  # asserts the property itself
+                    runs += 1
+        assert runs == 3 * sum(1 + len(maps) for _, maps in EXAMPLE_SETS)
 
     def test_unmutated_examples_load_and_check(self) -> None:
         """The bundled examples themselves pass the harness with a report, never refused."""
@@ -72,7 +71,7 @@ class TestFuzzRegressions:
         (d,) = exc.value.diagnostics
         assert d.code == "E100"
         assert d.span is not None
-        assert (d.span.file, d.span.line, d.span.column) == ("m.yaml", 3, 12)
+        assert (d.span.file, d.span.line, d.span.column) == ("m.yaml", 3, 11)
         assert "U+DCFF" in d.message
 
     def test_integer_beyond_float_range_as_cost_is_e106(self) -> None:

@@ -12,7 +12,7 @@ from sla_sea.checker import CheckOptions, check
 from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.diagnostics import LoadError
 from sla_sea.latency import DEFAULT_MAX_INSTANCES
-from sla_sea.loader import load_sea, load_sla
+from sla_sea.loader import LoadLimits, load_sea, load_sla
 from sla_sea.render.json import render_json
 from sla_sea.render.outcome import Outcome
 from sla_sea.render.text import Style, render_diagnostics, render_text, summary_line
@@ -54,32 +54,58 @@ def add_parser(sub: Any) -> None:
         default=DEFAULT_MAX_PATHS,
         help=f"refuse `from:` groups with more simple paths (default {DEFAULT_MAX_PATHS})",
     )
+    defaults = LoadLimits()
+    p.add_argument(
+        "--max-bytes",
+        type=int,
+        default=defaults.max_bytes,
+        help=f"refuse input files larger than this, before parsing (default {defaults.max_bytes})",
+    )
+    p.add_argument(
+        "--max-nodes",
+        type=int,
+        default=defaults.max_nodes,
+        help=f"refuse files with more YAML nodes, aliases expanded (default {defaults.max_nodes})",
+    )
+    p.add_argument(
+        "--max-depth",
+        type=int,
+        default=defaults.max_depth,
+        help=f"refuse files nested deeper than this (default {defaults.max_depth})",
+    )
 
 
-def _read(path: str) -> str | None:
+def _read(path: str, max_bytes: int) -> str | None:
+    # Bounded like the loader's read: a huge file or /dev/zero must not be
+    # slurped whole just to quote snippets from it.
     try:
-        return FsPath(path).read_text(encoding="utf-8-sig")
+        with FsPath(path).open("rb") as stream:
+            data = stream.read(max_bytes + 1)
+        if len(data) > max_bytes:
+            return None
+        return data.decode("utf-8-sig")
     except (OSError, UnicodeDecodeError):
         return None
 
 
 def run_check(
-    model: str, mappings: list[str], options: CheckOptions
+    model: str, mappings: list[str], options: CheckOptions, limits: LoadLimits | None = None
 ) -> tuple[list[Outcome], dict[str, str]]:
     """Load and check; every input problem becomes an outcome, never an exception."""
+    limits = limits or LoadLimits()
     sources: dict[str, str] = {}
     for f in (model, *mappings):
-        text = _read(f)
+        text = _read(f, limits.max_bytes)
         if text is not None:
             sources[f] = text
     try:
-        sla = load_sla(model)
+        sla = load_sla(model, limits=limits)
     except LoadError as exc:
         return [Outcome(model, m, None, exc.diagnostics) for m in mappings], sources
     outcomes: list[Outcome] = []
     for m in mappings:
         try:
-            sea = load_sea(m, sla)
+            sea = load_sea(m, sla, limits=limits)
         except LoadError as exc:
             outcomes.append(Outcome(model, m, None, exc.diagnostics))
             continue
@@ -140,7 +166,10 @@ def summaries(outcomes: list[Outcome], style: Style) -> str:
 
 def run(args: argparse.Namespace) -> int:
     options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
-    outcomes, sources = run_check(args.model, list(args.mappings), options)
+    limits = LoadLimits(
+        max_bytes=args.max_bytes, max_nodes=args.max_nodes, max_depth=args.max_depth
+    )
+    outcomes, sources = run_check(args.model, list(args.mappings), options, limits)
     fmt = args.format
     if fmt == "auto":
         fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
