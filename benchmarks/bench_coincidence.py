@@ -33,29 +33,43 @@ from sla_sea.timing import hyperperiod
 
 
 def baseline(sla: Sla, sea: Sea, group: CoincidenceConstraint) -> tuple[int, int, int, int]:
-    """(paths, violating instances per window, max spread, path-instance traces) by enumeration."""
+    """(paths, violating instances per window, max spread, path-instance traces) by enumeration.
+
+    Streams: one pass over the paths for the window and the warm-up end, a
+    second that traces each path at every instance and keeps, per instance,
+    the oldest and newest origin (memory stays flat however many paths).
+    """
     assert group.source is not None
-    tracers = [
-        PathTracer(sla, sea, p)
-        for p in simple_paths(sla, group.source, group.consumer, inputs=group.inputs)
-    ]
     consumer = sla.model(group.consumer)
     window = consumer.period
-    for tr in tracers:
+    steady = consumer.offset
+    n = 0
+    for p in simple_paths(sla, group.source, group.consumer, inputs=group.inputs):
+        tr = PathTracer(sla, sea, p)
         window = lcm(window, tr.window)
-    steady = max(tr.steady_from for tr in tracers)
-    bad = spread_max = 0
+        steady = max(steady, tr.steady_from)
+        n += 1
     count = window // consumer.period
-    for k in range(count):
-        t = steady + k * consumer.period
-        origins = [tr.origin(t) for tr in tracers]
-        spread = max(o for o in origins if o is not None) - min(o for o in origins if o is not None)
-        spread_max = max(spread_max, spread)
-        bad += spread > group.tolerance
-    return len(tracers), bad, spread_max, len(tracers) * count
+    lo: list[int | None] = [None] * count
+    hi: list[int | None] = [None] * count
+    for p in simple_paths(sla, group.source, group.consumer, inputs=group.inputs):
+        tr = PathTracer(sla, sea, p)
+        for k in range(count):
+            o = tr.origin(steady + k * consumer.period)
+            assert o is not None
+            a_, b_ = lo[k], hi[k]
+            lo[k] = o if a_ is None or o < a_ else a_
+            hi[k] = o if b_ is None or o > b_ else b_
+    spreads = [
+        (b - a) if a is not None and b is not None else 0 for a, b in zip(lo, hi, strict=True)
+    ]
+    bad = sum(s > group.tolerance for s in spreads)
+    return n, bad, max(spreads), n * count
 
 
-def _system(models: int, width: int, fan_in: int, seed: int) -> tuple[Sla, Sea, CoincidenceConstraint]:
+def _system(
+    models: int, width: int, fan_in: int, seed: int
+) -> tuple[Sla, Sea, CoincidenceConstraint]:
     model, mapping = generate(
         models, 4, seed, mesh_from=True, mesh_width=width, fan_in=fan_in, feedback=0.1
     )
@@ -142,7 +156,8 @@ def large() -> list[dict[str, object]]:
 
 def print_side_by_side(rows: list[dict[str, object]]) -> None:
     print("`from:` coincidence, enumeration baseline vs origin propagation (same run):")
-    print(f"  {'models':>6} {'paths':>9} {'traces':>10} {'baseline s':>10} {'fast s':>8} {'ratio':>8} agree")
+    head = f"{'models':>6} {'paths':>9} {'traces':>10} {'baseline s':>10} {'fast s':>8}"
+    print(f"  {head} {'ratio':>8} agree")
     for r in rows:
         print(
             f"  {r['models']:>6} {r['paths']:>9} {r['traces']:>10} {r['baseline_s']:>10.3f} "
@@ -163,7 +178,7 @@ def print_large(rows: list[dict[str, object]]) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--budget", type=float, default=30.0, help="stop when the baseline exceeds it")
+    ap.add_argument("--budget", type=float, default=60.0, help="stop when the baseline exceeds it")
     a = ap.parse_args()
     print_side_by_side(side_by_side(a.budget))
     print_large(large())

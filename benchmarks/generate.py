@@ -24,6 +24,7 @@ sink: about ``fan_in ** depth`` simple paths.
 from __future__ import annotations
 
 import argparse
+import itertools
 import random
 from pathlib import Path
 
@@ -74,7 +75,9 @@ class _System:
                 continue
             # A reader of `m` feeding back into `m`; each model joins at most one
             # such loop, which keeps strongly connected components small.
-            cands = [c for c in readers.get(m, []) if c not in self.in_loop and m not in self.in_loop]
+            cands = [
+                c for c in readers.get(m, []) if c not in self.in_loop and m not in self.in_loop
+            ]
             if cands:
                 c = self.rng.choice(cands)
                 self.connect(c, m)
@@ -134,7 +137,7 @@ def _mesh(sys_: _System, n: int, fan_in: int, width: int) -> tuple[int, int]:
 def _bound(sys_: _System, path: list[int]) -> int:
     # Around the worst case of a one-step-late read per hop: tight enough that
     # some constraints fail, loose enough that most hold.
-    worst = sum(sys_.period[p] + sys_.period[c] for p, c in zip(path, path[1:], strict=False))
+    worst = sum(sys_.period[p] + sys_.period[c] for p, c in itertools.pairwise(path))
     return max(1, int(worst * sys_.rng.uniform(0.5, 1.3)))
 
 
@@ -142,9 +145,7 @@ def _label(sys_: _System, path: list[int]) -> str:
     return " -> ".join(sys_.names[m] for m in path)
 
 
-def _constraints(
-    sys_: _System, latency: int, coincidence: int, first_layer: int
-) -> list[str]:
+def _constraints(sys_: _System, latency: int, coincidence: int, first_layer: int) -> list[str]:
     rng = sys_.rng
     out: list[str] = []
     deep = [m for m in range(len(sys_.names)) if sys_.layer[m] >= first_layer]
@@ -172,7 +173,9 @@ def _constraints(
             src = sys_.path_back(c, rng.randint(2, 3))[0]
             if src == c:
                 continue
-            out.append(f"  - {{name: coin{k}, coincidence: {sys_.names[c]}, from: {sys_.names[src]}}}")
+            out.append(
+                f"  - {{name: coin{k}, coincidence: {sys_.names[c]}, from: {sys_.names[src]}}}"
+            )
         k += 1
     return out
 

@@ -62,7 +62,9 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="fuzz-failures")
-    parser.add_argument("--replay", type=int, help="run one index in-process and show the traceback")
+    parser.add_argument(
+        "--replay", type=int, help="run one index in-process and show the traceback"
+    )
     args = parser.parse_args()
     if args.replay is not None:
         model, mapping = case(Rng(random.Random(args.seed * 1_000_003 + args.replay)))

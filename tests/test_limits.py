@@ -19,6 +19,7 @@ from sla_sea.checker import check
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
+from sla_sea.report import LatencyResult
 from tests.fuzz.harness import deadline
 
 ROOT = FsPath(__file__).resolve().parents[1]
@@ -97,7 +98,7 @@ class TestDocumentSize:
         assert "limit of 100 bytes" in d.message
 
     def test_max_bytes_applies_to_text_too(self) -> None:
-        """``load_sla_text`` refuses a text over ``max_bytes`` (E107) even though it is valid YAML."""
+        """``load_sla_text`` refuses a valid text one byte over ``max_bytes`` (E107)."""
         text = FIG9.read_text(encoding="utf-8")
         with pytest.raises(LoadError) as exc:
             load_sla_text(text, "m.yaml", limits=LoadLimits(max_bytes=len(text) - 1))
@@ -221,10 +222,13 @@ class TestAstronomicalHyperperiod:
         assert all(f"needs {count} instances" in d.message for d in limits)
         assert all("limit of 2000000" in d.message for d in limits)
         (pair,) = [r for r in report.constraints if r.constraint.name == "pair"]
+        assert isinstance(pair, LatencyResult)
         assert (pair.latency.min, pair.latency.max, pair.ok) == (13, 25, True)
         assert len(report.dataflows) == 40
 
-    def test_cli_exits_2_with_e304(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+    def test_cli_exits_2_with_e304(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
         """``sla check`` on the prime chain exits 2; both E304s name the model file and a line."""
         model, mapping, _ = prime_chain()
         (tmp_path / "m.yaml").write_text(model, encoding="utf-8")
@@ -235,7 +239,9 @@ class TestAstronomicalHyperperiod:
         assert isinstance(diags, list)
         assert [(d["code"], d["line"]) for d in diags] == [("E304", 86), ("E304", 88)]
 
-    def test_max_instances_option_lowers_the_bound(self, capsys: pytest.CaptureFixture[str]) -> None:
+    def test_max_instances_option_lowers_the_bound(
+        self, capsys: pytest.CaptureFixture[str]
+    ) -> None:
         """fig9's `age` needs 1 instance: ``--max-instances 0`` refuses both constraints (E304)."""
         code, doc = _cli_json(capsys, str(FIG9), str(FIG9_MAP), "--max-instances", "0")
         assert code == 2

@@ -45,7 +45,7 @@ def _payloads(marker: FsPath) -> list[str]:
 class TestTags:
     @pytest.mark.parametrize("index", range(9))
     def test_python_tags_are_refused_and_never_run(self, index: int, tmp_path: FsPath) -> None:
-        """Every ``!!python/...`` (or unknown) tag is E110 at its line; the shell command never runs."""
+        """Every ``!!python/...`` or unknown tag is E110; the shell command never runs."""
         marker = tmp_path / "pwned"
         text = _payloads(marker)[index]
         with pytest.raises(LoadError) as exc:
@@ -67,7 +67,8 @@ class TestTags:
         code = main(["check", str(model), str(mapping), "--format", "json"])
         doc = json.loads(capsys.readouterr().out)
         assert code == 2
-        assert [(d["code"], d["line"]) for d in doc["diagnostics"]] == [("E110", 4)]
+        # The tag is refused (E110); the tagged list is then not a name (E104).
+        assert [(d["code"], d["line"]) for d in doc["diagnostics"]] == [("E104", 4), ("E110", 4)]
         assert not marker.exists()
 
 
@@ -86,8 +87,16 @@ class TestNothingImported:
         )
         (tmp_path / "mapping.yaml").write_text(FIG9_MAP, encoding="utf-8")
         proc = subprocess.run(
-            [sys.executable, "-X", "importtime", "-m", "sla_sea", "check", "model.yaml",
-             "mapping.yaml"],
+            [
+                sys.executable,
+                "-X",
+                "importtime",
+                "-m",
+                "sla_sea",
+                "check",
+                "model.yaml",
+                "mapping.yaml",
+            ],
             cwd=tmp_path,
             capture_output=True,
             text=True,
@@ -95,8 +104,11 @@ class TestNothingImported:
             check=False,
         )
         assert proc.returncode == 0, proc.stdout + proc.stderr
-        imported = {line.rsplit("|", 1)[-1].strip() for line in proc.stderr.splitlines()
-                    if line.startswith("import time:")}
+        imported = {
+            line.rsplit("|", 1)[-1].strip()
+            for line in proc.stderr.splitlines()
+            if line.startswith("import time:")
+        }
         assert "sla_sea.checker" in imported
         assert not imported & {"models", "fig9", "A", "C", "sla_sea.implementation"}
         assert not marker.exists()
@@ -113,8 +125,12 @@ class TestNothingImported:
             "print(code, from_examples)\n"
         )
         proc = subprocess.run(
-            [sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True,
-            timeout=60, check=False,
+            [sys.executable, "-c", script],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=60,
+            check=False,
         )
         code, rest = proc.stdout.strip().splitlines()[-1].split(" ", 1)
         assert code in ("0", "1")
@@ -141,7 +157,7 @@ class TestNoIncludes:
     def test_path_like_strings_are_text_and_never_opened(
         self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str], opened: list[str]
     ) -> None:
-        """Paths in names, descriptions and mapping entries are not opened; only the two inputs are."""
+        """Paths in names, descriptions and entries are never opened; only the two inputs are."""
         secret = tmp_path / "secret.yaml"
         secret.write_text("sla: secret\n", encoding="utf-8")
         model = tmp_path / "model.yaml"
@@ -164,7 +180,7 @@ class TestNoIncludes:
         doc = json.loads(capsys.readouterr().out)
         # `include:` is not a key of the format: an unknown key, not an instruction.
         assert code == 2
-        assert [(d["code"], d["line"]) for d in doc["diagnostics"]] == [("E103", 5)]
+        assert [(d["code"], d["line"]) for d in doc["diagnostics"]] == [("E103", 7)]
         data_files = [p for p in opened if not p.endswith((".py", ".pyc", ".so"))]
         assert str(secret) not in opened
         assert set(data_files) <= {str(model), str(mapping)}

@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from sla_sea.cli import main
+from sla_sea.cli import entry_sla
 
-raise SystemExit(main())
+entry_sla()

@@ -21,7 +21,15 @@ from dataclasses import dataclass
 from math import lcm
 
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
-from sla_sea.graph import GraphIndex, PathDag, PathLimitError, Segment, path_dag, simple_paths
+from sla_sea.graph import (
+    GraphIndex,
+    PathDag,
+    PathLimitError,
+    Segment,
+    path_dag,
+    path_text,
+    simple_paths,
+)
 from sla_sea.latency import (
     DEFAULT_MAX_INSTANCES,
     Instance,
@@ -255,6 +263,7 @@ class OriginPropagator:
 
     def __init__(self, sla: Sla, sea: Sea, dag: PathDag) -> None:
         self.dag = dag
+        self._sla = sla
         src = sla.model(dag.source)
         self._src_offset = src.offset
         self._src_period = src.period
@@ -413,7 +422,7 @@ class OriginPropagator:
             key = dep
         hops.reverse()
         times.reverse()
-        path = Path(tuple(hops))
+        path = Path(tuple(hops), text=path_text(self._sla, hops))
         return Trace(path, tuple(Instance(m, tt) for m, tt in zip(path.models, times, strict=True)))
 
 

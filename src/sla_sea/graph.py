@@ -7,7 +7,7 @@ deterministic: dataflow declaration order.
 
 from __future__ import annotations
 
-from collections.abc import Collection, Iterator, Mapping
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 from sla_sea.model import Dataflow, Path, Sla
@@ -79,7 +79,8 @@ def simple_paths(
         if p in on_path or p not in allowed:
             continue
         if p == source:
-            yield Path(tuple(reversed([*suffix, df])))
+            hops = tuple(reversed([*suffix, df]))
+            yield Path(hops, text=path_text(sla, hops))
             continue
         suffix.append(df)
         on_path.add(p)
@@ -388,3 +389,16 @@ def path_dag(
         models=frozenset(models),
         count=count_exit.get(consumer, 0),
     )
+
+
+def path_text(sla: Sla, hops: Sequence[Dataflow]) -> str:
+    """``A -> B -> C``, naming the input port of every hop that has a parallel dataflow.
+
+    An input port is fed by one dataflow only, so ``B.x`` always selects a
+    unique hop; the text parses back to the same path.
+    """
+    parts = [hops[0].producer]
+    for hop in hops:
+        parallel = sum(1 for d in sla.outputs_of(hop.producer) if d.consumer == hop.consumer)
+        parts.append(f"{hop.consumer}.{hop.input}" if parallel > 1 else hop.consumer)
+    return " -> ".join(parts)

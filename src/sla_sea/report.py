@@ -105,6 +105,7 @@ def constraint_to_dict(r: ConstraintResult) -> dict[str, Any]:
         out.update(
             consumer=r.constraint.consumer,
             paths=[p.label for p in r.paths],
+            path_count=r.path_count,
             tolerance=r.constraint.tolerance,
             max_spread=r.max_spread,
             steady_from=r.steady_from,

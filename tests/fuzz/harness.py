@@ -27,7 +27,6 @@ from sla_sea.cli import main
 from sla_sea.diagnostics import Diagnostic, LoadError
 from sla_sea.loader import load_sea_text, load_sla_text
 from sla_sea.report import Report
-
 from tests.fuzz.strategies import as_bytes
 
 #: Wall-clock bound for one input, far above the slowest legitimate case (~50 ms).

@@ -27,10 +27,18 @@ ROOT = FsPath(__file__).resolve().parents[2]
 
 #: (model, mappings) pairs bundled with the project.
 EXAMPLE_SETS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("examples/fig9/model.yaml", ("examples/fig9/partition-1.yaml", "examples/fig9/partition-2.yaml")),
+    (
+        "examples/fig9/model.yaml",
+        ("examples/fig9/partition-1.yaml", "examples/fig9/partition-2.yaml"),
+    ),
     (
         "examples/rrosace/model.yaml",
-        tuple(sorted(str(p.relative_to(ROOT)) for p in (ROOT / "examples/rrosace/mappings").glob("*.yaml"))),
+        tuple(
+            sorted(
+                str(p.relative_to(ROOT))
+                for p in (ROOT / "examples/rrosace/mappings").glob("*.yaml")
+            )
+        ),
     ),
 )
 
@@ -40,9 +48,7 @@ def _read(rel: str) -> str:
 
 
 #: Bundled example texts, read once.
-TEXTS: dict[str, str] = {
-    rel: _read(rel) for model, maps in EXAMPLE_SETS for rel in (model, *maps)
-}
+TEXTS: dict[str, str] = {rel: _read(rel) for model, maps in EXAMPLE_SETS for rel in (model, *maps)}
 
 HOSTILE_SCALARS: tuple[str, ...] = (
     "0",
@@ -86,8 +92,8 @@ HOSTILE_SCALARS: tuple[str, ...] = (
     "A..t",
     ".t",
     "A.",
-    "\"\\u0000\"",
-    "\"\\t\"",
+    '"\\u0000"',
+    '"\\t"',
     "&x 1",
     "*x",
     "!!python/object/apply:os.system ['true']",
@@ -151,6 +157,9 @@ class Rng:
     def choice(self, seq: Sequence[Any]) -> Any:
         return seq[self._r.randint(0, len(seq) - 1)]
 
+    def text(self, seq: Sequence[str]) -> str:
+        return str(self.choice(seq))
+
 
 Mutation = Callable[[str, Rng], str]
 
@@ -199,7 +208,7 @@ def rename_reference(text: str, rng: Rng) -> str:
         return text
     m = rng.choice(words)
     others = sorted({w.group() for w in words})
-    new = rng.choice(
+    new = rng.text(
         (m.group() + "x", m.group()[:-1], rng.choice(others), rng.choice(UNICODE_NAMES), "")
     )
     return text[: m.start()] + new + text[m.end() :]
@@ -224,8 +233,15 @@ def huge_number(text: str, rng: Rng) -> str:
     if not numbers:
         return text
     m = rng.choice(numbers)
-    new = rng.choice(
-        ("9" * rng.randint(19, 400), "9" * rng.randint(4290, 4400), "1" + "0" * rng.randint(10, 30), "-" + m.group(), "0", "1e400")
+    new = rng.text(
+        (
+            "9" * rng.randint(19, 400),
+            "9" * rng.randint(4290, 4400),
+            "1" + "0" * rng.randint(10, 30),
+            "-" + m.group(),
+            "0",
+            "1e400",
+        )
     )
     return text[: m.start()] + new + text[m.end() :]
 
@@ -247,7 +263,7 @@ def insert_tab(text: str, rng: Rng) -> str:
 
 
 def add_bom(text: str, rng: Rng) -> str:
-    return rng.choice(("\ufeff", "\ufeff\ufeff", "\ufffe")) + text
+    return rng.text(("\ufeff", "\ufeff\ufeff", "\ufffe")) + text
 
 
 def to_crlf(text: str, rng: Rng) -> str:
@@ -259,7 +275,7 @@ def truncate(text: str, rng: Rng) -> str:
 
 
 def insert_garbage(text: str, rng: Rng) -> str:
-    junk = rng.choice(GARBAGE).decode("utf-8", errors="surrogateescape")
+    junk = bytes(rng.choice(GARBAGE)).decode("utf-8", errors="surrogateescape")
     i = rng.randint(0, len(text))
     return text[:i] + junk + text[i:]
 
@@ -268,7 +284,9 @@ def flip_char(text: str, rng: Rng) -> str:
     if not text:
         return text
     i = rng.randint(0, len(text) - 1)
-    c = chr(rng.choice((0, 9, 10, 13, 32, 34, 35, 38, 39, 42, 44, 45, 58, 62, 91, 93, 123, 125, 0xFEFF)))
+    c = chr(
+        rng.choice((0, 9, 10, 13, 32, 34, 35, 38, 39, 42, 44, 45, 58, 62, 91, 93, 123, 125, 0xFEFF))
+    )
     return text[:i] + c + text[i + 1 :]
 
 
@@ -336,7 +354,9 @@ def _value(rng: Rng, depth: int = 0) -> Any:
     if kind == 2:
         return rng.choice((True, False, None))
     if kind in (3, 4):
-        return rng.choice((*UNICODE_NAMES, "A", "C", "A.t", "A -> C", "lp1", "", "->", "A.t -> C.a"))
+        return rng.choice(
+            (*UNICODE_NAMES, "A", "C", "A.t", "A -> C", "lp1", "", "->", "A.t -> C.a")
+        )
     if kind == 5:
         return rng.choice(("period", "models", "sla", "processors", "ms", "order", "timestep"))
     if kind == 6:
@@ -424,9 +444,9 @@ def shaped_mapping(rng: Rng, models: Sequence[str]) -> str:
             entry = order
         procs[str(_maybe(rng, f"lp{k}"))] = _maybe(rng, entry)
     doc: dict[str, Any] = {"sea": _maybe(rng, "fuzz"), "processors": _maybe(rng, procs)}
-    for k in list(doc):
+    for key in list(doc):
         if rng.randint(0, 9) == 0:
-            del doc[k]
+            del doc[key]
     return dump(doc, rng)
 
 
@@ -437,8 +457,7 @@ def wrong_shape(rng: Rng) -> str:
 def dump(doc: Any, rng: Rng) -> str:
     """YAML text for ``doc``: JSON (a YAML subset, but ``nan``/``inf`` get spelled out)."""
     text = json.dumps(doc, ensure_ascii=bool(rng.randint(0, 1)), default=str)
-    text = text.replace("NaN", ".nan").replace("-Infinity", "-.inf").replace("Infinity", ".inf")
-    return text
+    return text.replace("NaN", ".nan").replace("-Infinity", "-.inf").replace("Infinity", ".inf")
 
 
 # ---------------------------------------------------------------------------

@@ -97,7 +97,9 @@ def loopy_systems(
     periods = [draw(st.sampled_from(PERIODS)) for _ in range(n)]
     offs = [draw(st.integers(0, p - 1)) if draw(st.booleans()) else 0 for p in periods]
     edges = draw(
-        st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=n, max_size=4 * n)
+        st.lists(
+            st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=n, max_size=4 * n
+        )
     )
     inputs: dict[int, list[str]] = {i: [] for i in range(n)}
     dataflows: list[Dataflow] = []

@@ -9,9 +9,11 @@ inside ``run`` so that ``sla-check`` stays light.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from importlib import import_module
+from typing import NoReturn
 
 from sla_sea import __version__
 
@@ -73,9 +75,25 @@ def check_main(argv: Sequence[str] | None = None) -> int:
     return main(["check", *args_list])
 
 
+def _run_entry(func: Callable[[], int]) -> NoReturn:
+    try:
+        code = func()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # The reader went away (`sla-check ... | head`): nothing more to say.
+        # Point stdout at devnull so the interpreter's final flush stays quiet.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        raise SystemExit(1) from None
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted\n")
+        raise SystemExit(130) from None
+    raise SystemExit(code)
+
+
 def entry_sla() -> None:
-    raise SystemExit(main())
+    _run_entry(main)
 
 
 def entry_check() -> None:
-    raise SystemExit(check_main())
+    _run_entry(check_main)

@@ -52,7 +52,10 @@ def add_parser(sub: Any) -> None:
         "--max-paths",
         type=int,
         default=DEFAULT_MAX_PATHS,
-        help=f"refuse `from:` groups with more simple paths (default {DEFAULT_MAX_PATHS})",
+        help=(
+            "cap on the simple path pieces enumerated inside one cycle of a `from:` group "
+            f"(default {DEFAULT_MAX_PATHS})"
+        ),
     )
     defaults = LoadLimits()
     p.add_argument(

@@ -144,7 +144,7 @@ def render_text(
         else:
             fig = (
                 f"at `{r.constraint.consumer}`: {r.violations}/{r.instances} instances violate, "
-                f"max origin spread {r.max_spread} over {len(r.paths)} paths"
+                f"max origin spread {r.max_spread} over {r.path_count} paths"
             )
         rows.append([mark, r.constraint.name, r.constraint.kind, fig])
     out.extend(_table(rows) if len(rows) > 1 else ["  (no constraints)"])

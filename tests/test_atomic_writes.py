@@ -1,0 +1,215 @@
+"""Every file the tool writes goes through ``write_atomic``; interrupted writes leave no mix.
+
+Laws: (1) ``sla check -o``, ``sla allocate -o``, ``sla simulate --trace`` and
+``sla plot -o`` all call :func:`sla_sea.atomic.write_atomic`; (2) a child
+killed with SIGKILL in the middle of a write leaves the old file byte for byte,
+or no target at all; (3) a target whose directory cannot hold it is exit 2
+with a ``cannot write`` message. Tests run as root, which ignores ``chmod``,
+so unwritable places are a path under a regular file and ``/proc``.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path as FsPath
+
+import pytest
+
+import sla_sea.atomic
+from sla_sea.atomic import AtomicWriteError, write_atomic
+from sla_sea.cli import main
+
+ROOT = FsPath(__file__).resolve().parents[1]
+FIG9 = str(ROOT / "examples/fig9/model.yaml")
+FIG9_MAP = str(ROOT / "examples/fig9/partition-1.yaml")
+
+FIG9_MODELS = """
+from __future__ import annotations
+
+
+class Clock:
+    def step(self, t, inputs):
+        return {"t": float(t)}
+
+
+class Diff:
+    def step(self, t, inputs):
+        return {"diff": float(inputs.get("a", 0.0)) - float(inputs.get("b", 0.0))}
+
+
+def build(sla, *, scenario=None):
+    return {"A": Clock(), "B": Clock(), "C": Diff()}
+"""
+
+
+def _command(name: str, out: FsPath, tmp_path: FsPath) -> list[str]:
+    """The argv of command ``name`` writing its file to ``out``."""
+    if name == "check":
+        return ["check", FIG9, FIG9_MAP, "--format", "json", "-o", str(out)]
+    if name == "allocate":
+        pytest.importorskip("cvxpy")
+        return ["allocate", FIG9, "--processors", "2", "--exact", "-o", str(out), "-q"]
+    if name == "simulate":
+        models = tmp_path / "fig9_models.py"
+        models.write_text(FIG9_MODELS, encoding="utf-8")
+        return [
+            "simulate",
+            FIG9,
+            FIG9_MAP,
+            "--models",
+            str(models),
+            "--duration",
+            "0.1",
+            "--trace",
+            str(out),
+            "--record",
+            "C.diff",
+        ]
+    pytest.importorskip("matplotlib")
+    return ["plot", FIG9, FIG9_MAP, "-o", str(out), "--to", "40"]
+
+
+COMMANDS = ("check", "allocate", "simulate", "plot")
+SUFFIX = {"check": ".json", "allocate": ".yaml", "simulate": ".csv", "plot": ".svg"}
+
+
+class TestEveryWriterIsAtomic:
+    @pytest.mark.parametrize("name", COMMANDS)
+    def test_command_writes_through_write_atomic(
+        self,
+        name: str,
+        tmp_path: FsPath,
+        monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str],
+    ) -> None:
+        """The command's output file is written by exactly one ``write_atomic`` call."""
+        calls: list[str] = []
+        real: Callable[..., None] = sla_sea.atomic.write_atomic
+
+        def recording(path: str, data: str | bytes) -> None:
+            calls.append(str(path))
+            real(path, data)
+
+        monkeypatch.setattr(sla_sea.atomic, "write_atomic", recording)
+        out = tmp_path / f"out{SUFFIX[name]}"
+        code = main(_command(name, out, tmp_path))
+        capsys.readouterr()
+        assert code in (0, 1)
+        assert calls == [str(out)]
+        assert out.stat().st_size > 0
+        assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+    @pytest.mark.parametrize("name", COMMANDS)
+    def test_unwritable_target_is_exit_2_with_a_message(
+        self, name: str, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """A target whose parent is a regular file is exit 2 and ``cannot write `...` ``."""
+        blocker = tmp_path / "a-file"
+        blocker.write_text("not a directory\n", encoding="utf-8")
+        out = blocker / f"out{SUFFIX[name]}"
+        code = main(_command(name, out, tmp_path))
+        _, err = capsys.readouterr()
+        assert code == 2
+        assert f"cannot write `{out}`: Not a directory" in err
+
+    def test_proc_is_unwritable_even_for_root(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """``sla check -o /proc/sla-report.json`` is exit 2 with a ``cannot write`` message."""
+        code = main(["check", FIG9, FIG9_MAP, "-o", "/proc/sla-report.json"])
+        _, err = capsys.readouterr()
+        assert code == 2
+        assert "cannot write `/proc/sla-report.json`" in err
+
+
+SLOW_WRITER = r'''
+import os, sys, time
+import sla_sea.atomic as atomic
+
+real_fdopen = os.fdopen
+
+
+class Slow:
+    """Writes 64 KiB at a time, announcing the first chunk, then dawdling."""
+
+    def __init__(self, fh):
+        self.fh = fh
+
+    def write(self, data):
+        for i in range(0, len(data), 65536):
+            self.fh.write(data[i:i + 65536])
+            self.fh.flush()
+            if i == 0:
+                sys.stdout.write("writing\n")
+                sys.stdout.flush()
+            time.sleep(0.01)
+        return len(data)
+
+    def __getattr__(self, name):
+        return getattr(self.fh, name)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return self.fh.__exit__(*exc)
+
+
+atomic.os.fdopen = lambda fd, mode: Slow(real_fdopen(fd, mode))
+atomic.write_atomic(sys.argv[1], b"N" * (64 * 1024 * 1024))
+'''
+
+
+def _kill_mid_write(target: FsPath) -> None:
+    with subprocess.Popen(
+        [sys.executable, "-c", SLOW_WRITER, str(target)], stdout=subprocess.PIPE, text=True
+    ) as child:
+        assert child.stdout is not None
+        assert child.stdout.readline() == "writing\n"
+        time.sleep(0.05)  # a few more chunks land in the temporary file
+        child.kill()
+        child.wait(timeout=10)
+    assert child.returncode == -9
+
+
+class TestInterruption:
+    def test_sigkill_mid_write_keeps_the_old_file(self, tmp_path: FsPath) -> None:
+        """A writer killed with SIGKILL after its first 64 KiB leaves the old report intact."""
+        target = tmp_path / "report.json"
+        target.write_bytes(b'{"ok": true}\n')
+        _kill_mid_write(target)
+        assert target.read_bytes() == b'{"ok": true}\n'
+        # SIGKILL leaves the (hidden, partial) temporary: never the target.
+        leftovers = [p for p in tmp_path.iterdir() if p != target]
+        assert all(p.name.startswith(".report.json.") and p.suffix == ".tmp" for p in leftovers)
+        assert all(0 < p.stat().st_size < 64 * 1024 * 1024 for p in leftovers)
+
+    def test_sigkill_mid_write_creates_no_target(self, tmp_path: FsPath) -> None:
+        """Killed before the rename, a first write leaves no file under the target's name."""
+        target = tmp_path / "mapping.yaml"
+        _kill_mid_write(target)
+        assert not target.exists()
+
+    def test_keyboard_interrupt_removes_the_temporary(
+        self, tmp_path: FsPath, monkeypatch: pytest.MonkeyPatch
+    ) -> None:
+        """Ctrl-C during ``fsync``: the old file stays and the temporary is deleted."""
+        target = tmp_path / "trace.csv"
+        target.write_text("old\n", encoding="utf-8")
+
+        def interrupted(fd: int) -> None:
+            raise KeyboardInterrupt
+
+        monkeypatch.setattr(os, "fsync", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            write_atomic(target, "new\n")
+        assert target.read_text(encoding="utf-8") == "old\n"
+        assert [p.name for p in tmp_path.iterdir()] == ["trace.csv"]
+
+    def test_missing_directory_raises_atomic_write_error(self, tmp_path: FsPath) -> None:
+        """A target in a directory that does not exist is ``AtomicWriteError``, nothing created."""
+        with pytest.raises(AtomicWriteError, match="No such file or directory"):
+            write_atomic(tmp_path / "nope" / "x.json", "{}")
+        assert list(tmp_path.iterdir()) == []

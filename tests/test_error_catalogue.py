@@ -1,0 +1,201 @@
+"""The error catalogue ``docs/errors.md`` is complete, and every code has a trigger.
+
+Laws: (1) every ``"[EW]ddd"`` literal in ``src/sla_sea`` is registered in
+``sla_sea.codes.CODES``, and every registered code is a heading of
+``docs/errors.md`` with its kebab-case name; (2) for every code the code base
+emits, one small input below produces exactly that code, and nothing else,
+through the loader or the checker. Codes registered but emitted nowhere
+(reserved) are documented as such and have no trigger.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path as FsPath
+
+import pytest
+
+from sla_sea.checker import CheckOptions, check
+from sla_sea.codes import CODES
+from sla_sea.diagnostics import Diagnostic, LoadError
+from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
+
+ROOT = FsPath(__file__).resolve().parents[1]
+SRC = ROOT / "src/sla_sea"
+DOC = ROOT / "docs/errors.md"
+CODE_LITERAL = re.compile(r"[\"']([EW][0-9]{3})[\"']")
+
+_M = "sla: x\ntime_unit: ms\n"
+_AB = _M + "models:\n  A: {period: 10, outputs: [t]}\n  B: {period: 10, inputs: [a]}\n"
+_ABF = _AB + "dataflows: [A.t -> B.a]\n"
+_ABC = (
+    _M + "models:\n  A: {period: 10, outputs: [t]}\n  B: {period: 10, outputs: [t]}\n"
+    "  C: {period: 10, inputs: [a, b]}\ndataflows: [A.t -> C.a, B.t -> C.b]\n"
+)
+_TWO_LPS = "sea: s\nprocessors: {lp1: [A], lp2: [B]}\n"
+
+#: code -> (model text, mapping text or None, load limits); the model text
+#: "<missing>" stands for a file that does not exist.
+TRIGGERS: dict[str, tuple[str, str | None, LoadLimits]] = {
+    "E100": ("<missing>", None, LoadLimits()),
+    "E101": (_M + "models: {A: {period: 10}\n", None, LoadLimits()),
+    "E102": (_M + "models: {A: {period: 10}}\nmodels: {B: {period: 10}}\n", None, LoadLimits()),
+    "E103": (_M + "models: {A: {period: 10, perod: 5}}\n", None, LoadLimits()),
+    "E104": (_M + "models: {A: {period: ten}}\n", None, LoadLimits()),
+    "E105": (_M + "models: {A: {offset: 0}}\n", None, LoadLimits()),
+    "E106": (_M + "models: {A: {period: 0}}\n", None, LoadLimits()),
+    "E107": (_M + "models: {A: {period: 10}}\n", None, LoadLimits(max_bytes=20)),
+    "E108": (_M + "models: {A: {period: 10}}\n", None, LoadLimits(max_nodes=5)),
+    "E109": (_M + "models: {A: {period: 10}}\n", None, LoadLimits(max_depth=2)),
+    "E110": (
+        _M + "description: !!python/object/apply:os.system echo\nmodels: {A: {period: 10}}\n",
+        None,
+        LoadLimits(),
+    ),
+    "E111": ("", None, LoadLimits()),
+    "E112": (_M + "models: {A: {period: 10}}\n---\nsla: y\n", None, LoadLimits()),
+    "E113": (_M + "models: {A-1: {period: 10}}\n", None, LoadLimits()),
+    "E114": (
+        _ABF + "constraints:\n  - {name: c, latency: A -> B, max: 10}\n"
+        "  - {name: c, latency: A -> B, max: 20}\n",
+        None,
+        LoadLimits(),
+    ),
+    "E115": ("sla: &r [*r]\ntime_unit: ms\nmodels: {A: {period: 10}}\n", None, LoadLimits()),
+    "E201": (_AB + "dataflows: [A.t -> Z.a]\n", None, LoadLimits()),
+    "E202": (_AB + "dataflows: [A.t -> B.z]\n", None, LoadLimits()),
+    "E203": (_AB + "dataflows: [A.t B.a]\n", None, LoadLimits()),
+    "E204": (
+        _M + "models:\n  A: {period: 10, outputs: [t], inputs: [i]}\n"
+        "  B: {period: 10, inputs: [a]}\ndataflows: [A.i -> B.a]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E205": (_M + "models: {A: {period: 10, inputs: [a, a]}}\n", None, LoadLimits()),
+    "E206": (
+        _M + "models:\n  A: {period: 10, outputs: [t, u]}\n  B: {period: 10, inputs: [a]}\n"
+        "dataflows: [A.t -> B.a, A.u -> B.a]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E207": (_ABF + "constraints: [{name: c, latency: A -> , max: 10}]\n", None, LoadLimits()),
+    "E208": (
+        _M + "models:\n  A: {period: 10, outputs: [t, u]}\n  B: {period: 10, inputs: [a, b]}\n"
+        "dataflows: [A.t -> B.a, A.u -> B.b]\n"
+        "constraints: [{name: c, latency: A -> B, max: 10}]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E209": (_ABF + "constraints: [{name: c, latency: B -> A, max: 10}]\n", None, LoadLimits()),
+    "E210": (
+        _ABF + "constraints: [{name: c, latency: A -> B, min: 10, max: 5}]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E211": (
+        _ABF + "constraints: [{name: c, coincidence: B, paths: [A -> B]}]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E212": (_AB, "sea: s\nprocessors: {lp1: [A, B], lp2: [A]}\n", LoadLimits()),
+    "E213": (_AB, "sea: s\nprocessors: {lp1: [A]}\n", LoadLimits()),
+    "E214": (_AB, "sea: s\nprocessors: {lp1: {order: [A, B], timestep: 3}}\n", LoadLimits()),
+    "E215": (_AB, "sea: s\nprocessors: {lp1: [A, B], lp2: []}\n", LoadLimits()),
+    "E216": (
+        _M + "models: {A: {period: 10, outputs: [t], initial: {t: abc}}}\n",
+        None,
+        LoadLimits(),
+    ),
+    "E217": (
+        _ABF + "constraints: [{name: c, latency: A -> B, coincidence: B, max: 10}]\n",
+        None,
+        LoadLimits(),
+    ),
+    "E301": (_ABF + "constraints: [{name: c, latency: A -> B, max: 5}]\n", _TWO_LPS, LoadLimits()),
+    "E302": (
+        _ABF + "constraints: [{name: c, latency: A -> B, min: 5}]\n",
+        "sea: s\nprocessors: {lp1: [A, B]}\n",
+        LoadLimits(),
+    ),
+    "E303": (
+        _ABC + "constraints: [{name: c, coincidence: C, paths: [A -> C, B -> C]}]\n",
+        "sea: s\nprocessors: {lp1: [A, C], lp2: [B]}\n",
+        LoadLimits(),
+    ),
+    "E304": (
+        _M + "models:\n  A: {period: 7, outputs: [t]}\n  B: {period: 11, inputs: [a]}\n"
+        "dataflows: [A.t -> B.a]\nconstraints: [{name: c, latency: A -> B, max: 50}]\n",
+        _TWO_LPS,
+        LoadLimits(),
+    ),
+}
+#: The checker's instance bound for the triggers: E304's pair needs 7 instances.
+OPTIONS = CheckOptions(max_instances=5)
+
+
+def emitted_codes() -> set[str]:
+    """Code literals in the sources, except the registry itself."""
+    found: set[str] = set()
+    for path in SRC.rglob("*.py"):
+        if path.name != "codes.py":
+            found.update(CODE_LITERAL.findall(path.read_text(encoding="utf-8")))
+    return found
+
+
+def documented() -> dict[str, str]:
+    """``## E101 `yaml-syntax` `` headings of docs/errors.md -> the name they give."""
+    heads = re.findall(r"^## ([EW][0-9]{3}) `([a-z0-9-]+)`", DOC.read_text(encoding="utf-8"), re.M)
+    return dict(heads)
+
+
+def diagnostics_for(code: str, tmp_path: FsPath) -> tuple[Diagnostic, ...]:
+    model, mapping, limits = TRIGGERS[code]
+    try:
+        if model == "<missing>":
+            load_sla(tmp_path / "missing.yaml", limits=limits)
+        sla = load_sla_text(model, "model.yaml", limits=limits)
+        if mapping is None:
+            return ()
+        sea = load_sea_text(mapping, sla, "mapping.yaml", limits=limits)
+    except LoadError as exc:
+        return exc.diagnostics
+    return check(sla, sea, options=OPTIONS).diagnostics
+
+
+class TestCatalogue:
+    def test_every_emitted_code_is_registered(self) -> None:
+        """No source file uses a code that ``CODES`` does not list."""
+        assert emitted_codes() - set(CODES) == set()
+
+    def test_every_registered_code_is_documented_with_its_name(self) -> None:
+        """docs/errors.md has one ``## CODE `name` `` heading per code of ``CODES``, same name."""
+        assert documented() == CODES
+
+    def test_headings_are_in_code_order(self) -> None:
+        """The catalogue lists codes in ascending order, so a reader can scan it."""
+        heads = list(documented())
+        assert heads == sorted(heads)
+
+    def test_every_emitted_code_has_a_trigger(self) -> None:
+        """Each code the code base can emit has an input below; reserved codes have none."""
+        assert set(TRIGGERS) == emitted_codes()
+
+    def test_reserved_codes_are_marked_reserved(self) -> None:
+        """A registered code that nothing emits says "Reserved" in its section."""
+        text = DOC.read_text(encoding="utf-8")
+        for code in sorted(set(CODES) - emitted_codes()):
+            section = text.split(f"## {code} ", 1)[1].split("\n## ", 1)[0]
+            assert "Reserved" in section, code
+
+
+class TestTriggers:
+    @pytest.mark.parametrize("code", sorted(TRIGGERS))
+    def test_input_produces_exactly_that_code(self, code: str, tmp_path: FsPath) -> None:
+        """The trigger's diagnostics are all of that code, each located and worded."""
+        diags = diagnostics_for(code, tmp_path)
+        assert [d.code for d in diags] == [code]
+        (d,) = diags
+        assert d.message
+        assert d.span is not None
+        assert d.span.line >= 1
+        assert not d.message.endswith(".")
