@@ -26,7 +26,22 @@ from __future__ import annotations
 import argparse
 import itertools
 import random
+from math import gcd
 from pathlib import Path
+
+from sla_sea.checker import check
+from sla_sea.model import (
+    CoincidenceConstraint,
+    Constraint,
+    Dataflow,
+    LatencyConstraint,
+    Model,
+    Port,
+    Processor,
+    Sea,
+    Sla,
+)
+from sla_sea.model import Path as FlowPath
 
 PERIOD_SETS: dict[str, tuple[int, ...]] = {
     # Avionics (IMA partitions): harmonic rates.
@@ -146,18 +161,28 @@ def _label(sys_: _System, path: list[int]) -> str:
 
 
 def _constraints(sys_: _System, latency: int, coincidence: int, first_layer: int) -> list[str]:
+    """Constraint lines; each is drawn again until the reference mapping keeps it.
+
+    The reference mapping runs every model on one processor in dataflow order
+    (layer, then index) at the gcd of all periods, so every emitted constraint
+    is satisfiable by construction and the whole set holds together: an
+    allocator asked for them can always succeed without a load bound.
+    """
     rng = sys_.rng
     out: list[str] = []
     deep = [m for m in range(len(sys_.names)) if sys_.layer[m] >= first_layer]
     if not deep:
         return out
+    ref = _Reference(sys_)
     for k in range(latency):
-        path = sys_.path_back(rng.choice(deep), rng.randint(1, 4))
-        if len(path) < 2:
-            continue
-        out.append(
-            f"  - {{name: lat{k}, latency: {_label(sys_, path)}, max: {_bound(sys_, path)}}}"
-        )
+        for _ in range(50):
+            path = sys_.path_back(rng.choice(deep), rng.randint(1, 4))
+            if len(path) < 2:
+                continue
+            bound = _bound(sys_, path)
+            if ref.latency_holds(path, bound):
+                out.append(f"  - {{name: lat{k}, latency: {_label(sys_, path)}, max: {bound}}}")
+                break
     k = 0
     tries = 0
     while k < coincidence and tries < 50 * (coincidence + 1):
@@ -165,13 +190,13 @@ def _constraints(sys_: _System, latency: int, coincidence: int, first_layer: int
         c = rng.choice(deep)
         if k % 2 == 0:
             group = _reconvergent(sys_, c)
-            if group is None:
+            if group is None or not ref.paths_coincide(group):
                 continue
             paths = ", ".join(_label(sys_, p) for p in group)
             out.append(f"  - {{name: coin{k}, coincidence: {sys_.names[c]}, paths: [{paths}]}}")
         else:
             src = sys_.path_back(c, rng.randint(2, 3))[0]
-            if src == c:
+            if src == c or not ref.group_coincides(src, c):
                 continue
             out.append(
                 f"  - {{name: coin{k}, coincidence: {sys_.names[c]}, from: {sys_.names[src]}}}"
@@ -180,16 +205,103 @@ def _constraints(sys_: _System, latency: int, coincidence: int, first_layer: int
     return out
 
 
+class _Reference:
+    """The checker's verdict on one constraint under the all-on-one-processor mapping.
+
+    Only the models a constraint can involve are built (the sub-system between
+    its source and its consumer), with the full system's timestep given
+    explicitly, so that each hop has the delay it has in the full mapping and
+    the verdict is the full system's at a fraction of the cost.
+    """
+
+    def __init__(self, sys_: _System) -> None:
+        self.sys_ = sys_
+        self.timestep = 0
+        for p in sys_.period:
+            self.timestep = gcd(self.timestep, p)
+        self.rank = {m: (sys_.layer[m], m) for m in range(len(sys_.names))}
+        self.readers: dict[int, list[int]] = {}
+        for c, ps in enumerate(sys_.inputs):
+            for p in ps:
+                self.readers.setdefault(p, []).append(c)
+
+    def _flow(self, p: int, c: int) -> Dataflow:
+        s = self.sys_
+        return Dataflow(s.names[p], "y", s.names[c], f"u{s.inputs[c].index(p)}")
+
+    def _holds(self, members: set[int], constraint: Constraint) -> bool:
+        s = self.sys_
+        order = sorted(members, key=self.rank.__getitem__)
+        models = tuple(
+            Model(
+                s.names[m],
+                s.period[m],
+                inputs=tuple(Port(f"u{j}") for j in range(len(s.inputs[m]))),
+                outputs=(Port("y"),),
+                initial={"y": 0.0},
+            )
+            for m in order
+        )
+        flows = tuple(self._flow(p, c) for c in order for p in s.inputs[c] if p in members)
+        sla = Sla("ref", "ms", models, flows, (constraint,))
+        proc = Processor("lp0", tuple(s.names[m] for m in order), self.timestep, True)
+        return check(sla, Sea("ref", (proc,))).ok
+
+    def _path(self, path: list[int]) -> FlowPath:
+
+        return FlowPath(tuple(self._flow(p, c) for p, c in itertools.pairwise(path)))
+
+    def latency_holds(self, path: list[int], bound: int) -> bool:
+
+        con = LatencyConstraint("ref", self._path(path), max=bound)
+        return self._holds(set(path), con)
+
+    def paths_coincide(self, paths: tuple[list[int], list[int]]) -> bool:
+
+        c = paths[0][-1]
+        con = CoincidenceConstraint(
+            "ref",
+            self.sys_.names[c],
+            paths=tuple(self._path(p) for p in paths),
+        )
+        return self._holds({m for p in paths for m in p}, con)
+
+    def group_coincides(self, src: int, c: int) -> bool:
+
+        # Every model of a simple path src -> c is reachable from src and reaches c.
+        down = self._reach(src, self.readers)
+        up = self._reach(c, {m: list(ps) for m, ps in enumerate(self.sys_.inputs)})
+        members = down & up
+        con = CoincidenceConstraint("ref", self.sys_.names[c], source=self.sys_.names[src])
+        return self._holds(members, con)
+
+    @staticmethod
+    def _reach(start: int, succ: dict[int, list[int]]) -> set[int]:
+        seen = {start}
+        todo = [start]
+        while todo:
+            for n in succ.get(todo.pop(), []):
+                if n not in seen:
+                    seen.add(n)
+                    todo.append(n)
+        return seen
+
+
 def _reconvergent(sys_: _System, c: int) -> tuple[list[int], list[int]] | None:
-    """Two paths ``g -> a -> c`` and ``g -> b -> c`` through distinct inputs of ``c``."""
+    """Two paths ``g -> a -> c`` and ``g -> b -> c`` through distinct inputs of ``c``.
+
+    Pairs ``a, b`` of equal period come first: paths through different
+    periods sample ``g`` at different instants and rarely coincide.
+    """
     ps = [p for p in sys_.inputs[c] if p != c]
     sys_.rng.shuffle(ps)
-    for i, a in enumerate(ps):
-        for b in ps[i + 1 :]:
-            common = sorted(set(sys_.inputs[a]) & set(sys_.inputs[b]) - {a, b, c})
-            if common:
-                g = sys_.rng.choice(common)
-                return [g, a, c], [g, b, c]
+    pairs = [(a, b) for i, a in enumerate(ps) for b in ps[i + 1 :]]
+    pairs.sort(key=lambda ab: sys_.period[ab[0]] != sys_.period[ab[1]])
+    for a, b in pairs:
+        common = sorted(set(sys_.inputs[a]) & set(sys_.inputs[b]) - {a, b, c})
+        if common:
+            g = sys_.rng.choice(common)
+            return [g, a, c], [g, b, c]
     return None
 
 

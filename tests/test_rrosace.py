@@ -206,6 +206,31 @@ class TestScenario1:
         assert code == 0
 
 
+    def test_trace_defaults_to_every_output(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Without --record, the trace holds every output of every model, in SLA order."""
+        trace = tmp_path / "all.csv"
+        main(
+            [
+                "simulate",
+                MODEL,
+                mapping("centralized"),
+                "--models",
+                str(EX / "models.py"),
+                "--duration",
+                "0.1",
+                "--trace",
+                str(trace),
+            ]
+        )
+        capsys.readouterr()
+        with trace.open() as fh:
+            header = next(csv.reader(fh))
+        sla = load_sla(MODEL)
+        assert header == ["t"] + [f"{m.name}.{p.name}" for m in sla.models for p in m.outputs]
+
+
 class TestExecutorMatchesPredictorOnRrosace:
     """Observed provenance equals the read rule's prediction for every paper mapping."""
 

@@ -9,7 +9,12 @@ another processor ``A``).
 
 from __future__ import annotations
 
+from pathlib import Path as FsPath
+
+import pytest
+
 from sla_sea import check, load_sea_text, load_sla_text
+from sla_sea.cli import check_main
 from sla_sea.latency import dataflow_latency, path_latency
 from sla_sea.loader import parse_path
 from sla_sea.model import Sea, Sla
@@ -312,3 +317,40 @@ class TestFig9:
         assert first.divergence is not None
         assert first.divergence.dataflow.label == "B.t -> C.b"
         assert report.constraints[1].ok
+
+
+class TestEmptyFromGroup:
+    """A `from:` group with no path holds trivially, and says so (W401)."""
+
+    MODEL = """
+sla: empty
+time_unit: ms
+models:
+  A: {period: 10, outputs: [t]}
+  B: {period: 10, outputs: [t]}
+  C: {period: 10, inputs: [a], outputs: [o]}
+dataflows: [A.t -> C.a]
+constraints:
+  - {name: nothing, coincidence: C, from: B}
+"""
+
+    def test_warning(self) -> None:
+        """B reaches C by no path: the group holds and W401 warns."""
+        sla, sea = system(self.MODEL, "sea: s\nprocessors: {lp1: [A, B, C]}\n")
+        report = check(sla, sea)
+        assert report.ok
+        (w,) = report.diagnostics
+        assert (w.code, w.severity.value) == ("W401", "warning")
+        assert "no simple path leads from `B` to `C`" in w.message
+
+    def test_strict_fails_on_the_warning(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Exit 0 by default, 1 under --strict (warnings fail the gate)."""
+        model = tmp_path / "model.yaml"
+        mapping = tmp_path / "mapping.yaml"
+        model.write_text(self.MODEL)
+        mapping.write_text("sea: s\nprocessors: {lp1: [A, B, C]}\n")
+        assert check_main([str(model), str(mapping)]) == 0
+        assert check_main([str(model), str(mapping), "--strict"]) == 1
+        assert "warning[W401]" in capsys.readouterr().out

@@ -11,16 +11,15 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 from sla_sea.coincidence import DEFAULT_MAX_PATHS, CoincidenceResult, check_coincidence
-from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
+from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label, Severity
 from sla_sea.graph import GraphIndex, graph_index
 from sla_sea.latency import (
     DEFAULT_MAX_INSTANCES,
     PathLatency,
-    PathTracer,
     Trace,
-    check_instance_budget,
     dataflow_latency,
     path_latency,
+    scan_path,
 )
 from sla_sea.model import Dataflow, LatencyConstraint, Sea, Sla
 from sla_sea.report import LatencyResult, Report
@@ -48,52 +47,23 @@ def check_latency(
     Raises:
         AnalysisLimitError: the path's window has too many consumer instances.
     """
-    tracer = PathTracer(sla, sea, constraint.path)
-    count = tracer.window // tracer.consumer_period
-    label = Label(constraint.span, "constraint declared here") if constraint.span else None
-    check_instance_budget(count, f"latency `{constraint.name}`", max_instances, label)
-    lo_bound = constraint.min
-    hi_bound = constraint.max
-    violations = 0
-    first: Trace | None = None
-    lat_min: tuple[int, int] | None = None
-    lat_max: tuple[int, int] | None = None
-    for t in tracer.instants(tracer.steady_from, count):
-        o = tracer.origin(t)
-        assert o is not None
-        lat = t - o
-        if lat_min is None or lat < lat_min[0]:
-            lat_min = (lat, t)
-        if lat_max is None or lat > lat_max[0]:
-            lat_max = (lat, t)
-        if (lo_bound is not None and lat < lo_bound) or (hi_bound is not None and lat > hi_bound):
-            violations += 1
-            if first is None:
-                first = tracer.trace(t)
-    assert lat_min is not None
-    assert lat_max is not None
-    wmin = tracer.trace(lat_min[1])
-    wmax = tracer.trace(lat_max[1])
-    assert wmin is not None
-    assert wmax is not None
-    scale = hyperperiod // tracer.window
-    latency = PathLatency(
-        path=constraint.path,
-        min=lat_min[0],
-        max=lat_max[0],
-        witness_min=wmin,
-        witness_max=wmax,
-        steady_from=tracer.steady_from,
-        instances=count,
-        window=tracer.window,
+    scan = scan_path(
+        sla,
+        sea,
+        constraint.path,
+        bounds=(constraint.min, constraint.max),
+        what=f"latency `{constraint.name}`",
+        label=Label(constraint.span, "constraint declared here") if constraint.span else None,
+        max_instances=max_instances,
     )
+    scale = hyperperiod // scan.latency.window
     return LatencyResult(
         constraint=constraint,
-        latency=latency,
-        ok=violations == 0,
-        violations=violations * scale,
-        instances=count * scale,
-        first=first,
+        latency=scan.latency,
+        ok=scan.violations == 0,
+        violations=scan.violations * scale,
+        instances=scan.latency.instances * scale,
+        first=scan.first_violation,
     )
 
 
@@ -144,6 +114,7 @@ def check(
     diagnostics = [*limits]
     for r in results:
         diagnostics.extend(explain(sla, sea, r))
+        diagnostics.extend(_warnings(r))
     return Report(
         sla=sla,
         sea=sea,
@@ -178,6 +149,24 @@ def is_valid(sla: Sla, sea: Sea, *, options: CheckOptions | None = None) -> bool
 
 
 # --- explanations -----------------------------------------------------------
+
+
+def _warnings(result: LatencyResult | CoincidenceResult) -> Iterator[Diagnostic]:
+    # A `from:` group that no path realises holds trivially, which is almost
+    # always a typo or a wiring change the constraint's author did not expect.
+    if isinstance(result, CoincidenceResult) and result.path_count == 0:
+        c = result.constraint
+        yield Diagnostic(
+            code="W401",
+            message=(
+                f"coincidence `{c.name}` constrains nothing: no simple path leads from "
+                f"`{c.source}` to `{c.consumer}`"
+                + (" through the listed `inputs`" if c.inputs is not None else "")
+            ),
+            severity=Severity.WARNING,
+            primary=Label(c.span, "constraint declared here") if c.span else None,
+            help="check the `from:` model and the dataflows, or remove the constraint",
+        )
 
 
 def explain(sla: Sla, sea: Sea, result: LatencyResult | CoincidenceResult) -> Iterator[Diagnostic]:

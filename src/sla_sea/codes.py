@@ -51,7 +51,7 @@ CODES: dict[str, str] = {
     "E303": "coincidence-violated",
     "E304": "analysis-limit",
     # W4xx: warnings.
-    "W401": "never-steady",
+    "W401": "empty-coincidence-group",
 }
 
 

@@ -187,6 +187,71 @@ def check_instance_budget(count: int, what: str, max_instances: int, label: Labe
         )
 
 
+@dataclass(frozen=True, slots=True)
+class PathScan:
+    """A path's latencies over one window, with the instances outside given bounds."""
+
+    latency: PathLatency
+    violations: int
+    first_violation: Trace | None
+
+
+def scan_path(
+    sla: Sla,
+    sea: Sea,
+    path: Path,
+    *,
+    bounds: tuple[int | None, int | None] = (None, None),
+    what: str | None = None,
+    label: Label | None = None,
+    max_instances: int = DEFAULT_MAX_INSTANCES,
+) -> PathScan:
+    """Every steady-state instance of one window: min, max, and ``bounds`` violations.
+
+    Raises:
+        AnalysisLimitError: the window has more consumer instances than ``max_instances``.
+    """
+    tracer = PathTracer(sla, sea, path)
+    count = tracer.window // tracer.consumer_period
+    if label is None and path.span:
+        label = Label(path.span, "path declared here")
+    check_instance_budget(count, what or f"path `{path.label}`", max_instances, label)
+    lo, hi = bounds
+    best_min: tuple[int, int] | None = None
+    best_max: tuple[int, int] | None = None
+    violations = 0
+    first: int | None = None
+    for t in tracer.instants(tracer.steady_from, count):
+        o = tracer.origin(t)
+        assert o is not None  # steady state: every hop reads a produced value
+        lat = t - o
+        if best_min is None or lat < best_min[0]:
+            best_min = (lat, t)
+        if best_max is None or lat > best_max[0]:
+            best_max = (lat, t)
+        if (lo is not None and lat < lo) or (hi is not None and lat > hi):
+            violations += 1
+            if first is None:
+                first = t
+    assert best_min is not None
+    assert best_max is not None
+    wmin = tracer.trace(best_min[1])
+    wmax = tracer.trace(best_max[1])
+    assert wmin is not None
+    assert wmax is not None
+    latency = PathLatency(
+        path=path,
+        min=best_min[0],
+        max=best_max[0],
+        witness_min=wmin,
+        witness_max=wmax,
+        steady_from=tracer.steady_from,
+        instances=count,
+        window=tracer.window,
+    )
+    return PathScan(latency, violations, None if first is None else tracer.trace(first))
+
+
 def path_latency(
     sla: Sla,
     sea: Sea,
@@ -199,33 +264,4 @@ def path_latency(
     Raises:
         AnalysisLimitError: the window has more consumer instances than ``max_instances``.
     """
-    tracer = PathTracer(sla, sea, path)
-    count = tracer.window // tracer.consumer_period
-    label = Label(path.span, "path declared here") if path.span else None
-    check_instance_budget(count, f"path `{path.label}`", max_instances, label)
-    best_min: tuple[int, int] | None = None
-    best_max: tuple[int, int] | None = None
-    for t in tracer.instants(tracer.steady_from, count):
-        o = tracer.origin(t)
-        assert o is not None  # steady state: every hop reads a produced value
-        lat = t - o
-        if best_min is None or lat < best_min[0]:
-            best_min = (lat, t)
-        if best_max is None or lat > best_max[0]:
-            best_max = (lat, t)
-    assert best_min is not None
-    assert best_max is not None
-    wmin = tracer.trace(best_min[1])
-    wmax = tracer.trace(best_max[1])
-    assert wmin is not None
-    assert wmax is not None
-    return PathLatency(
-        path=path,
-        min=best_min[0],
-        max=best_max[0],
-        witness_min=wmin,
-        witness_max=wmax,
-        steady_from=tracer.steady_from,
-        instances=count,
-        window=tracer.window,
-    )
+    return scan_path(sla, sea, path, max_instances=max_instances).latency

@@ -48,7 +48,10 @@ def add_parser(sub: Any) -> None:
         action="append",
         default=[],
         metavar="MODEL.PORT",
-        help="output to trace (repeatable; default: the scenario's signal)",
+        help=(
+            "output to trace (repeatable; default with --trace: every output; "
+            "the scenario's signal is always recorded)"
+        ),
     )
     p.add_argument(
         "--engine",
@@ -129,6 +132,10 @@ def run(args: argparse.Namespace) -> int:
     )
     duration = round(seconds * per_s)
     record = list(args.record)
+    if args.trace and not record:
+        # A trace without --record holds every output: what one compares with
+        # another simulator's trace is rarely known in advance.
+        record = [f"{m.name}.{p.name}" for m in sla.models for p in m.outputs]
     if scenario is not None and scenario.signal not in record:
         record.insert(0, scenario.signal)
     number = scenario.number if scenario else args.scenario
