@@ -1148,7 +1148,7 @@ class TestCodes:
         assert CODES["E302"] == "min-latency-not-reached"
         assert CODES["E303"] == "coincidence-violated"
         assert CODES["E304"] == "analysis-limit"
-        assert CODES["W401"] == "never-steady"
+        assert CODES["W401"] == "empty-coincidence-group"
 
     def test_loader_codes_are_registered(self) -> None:
         """Every code the loader emits is in the registry."""

@@ -140,6 +140,9 @@ _MINIMAL_SLA: Final = ("sla: example", "time_unit: ms", "models: {A: {period: 10
 _MINIMAL_SEA: Final = ("sea: example", "processors: {lp1: [A]}")
 #: How many names a message lists before "and N more".
 _LIST_LIMIT: Final = 8
+#: Largest time value: HLA's 64-bit logical time. Also keeps every figure of a
+#: report printable (Python refuses int->str beyond 4300 digits).
+_MAX_TIME: Final = 2**63 - 1
 
 
 def _code(text: str) -> str:
@@ -485,6 +488,16 @@ class _Reader:
                     node.span,
                     "out of range",
                     help=f"write {example} with a value {'> 0' if minimum == 1 else '>= 0'}",
+                )
+                return None
+            if time and value > _MAX_TIME:
+                self.report.error(
+                    "E106",
+                    f"{what} must be at most 2**63 - 1 ticks (64-bit logical time),"
+                    f" got a {len(node.text)}-digit number",
+                    node.span,
+                    "out of range",
+                    help="use a coarser time_unit, or check the value",
                 )
                 return None
             return value

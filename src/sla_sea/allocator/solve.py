@@ -112,8 +112,15 @@ def _swallow_highs_banner() -> None:
         os.close(saved)
 
 
-def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpOutcome:
+#: Seconds kept back from HiGHS's time limit for unpacking and verifying its answer.
+RESERVE = 0.5
+
+
+def solve_milp(milp: Milp, *, deadline: float | None, mip_gap: float) -> MilpOutcome:
     """Run HiGHS on ``milp`` through cvxpy (``solver=cp.HIGHS``, named explicitly).
+
+    ``deadline`` (a ``time.perf_counter()`` instant) bounds the whole call:
+    HiGHS gets what is left after cvxpy has compiled the problem.
 
     Raises:
         AllocationError: cvxpy or HiGHS is not installed.
@@ -182,14 +189,21 @@ def solve_milp(milp: Milp, *, time_limit: float | None, mip_gap: float) -> MilpO
     prob = cp.Problem(cp.Minimize(sum(c[ix] @ v for _, v, ix in parts)), cons)
     # output_flag: HiGHS prints a banner even when cvxpy asks for no log.
     opts: dict[str, Any] = {"mip_rel_gap": mip_gap, "output_flag": False}
-    if time_limit is not None:
-        opts["time_limit"] = max(float(time_limit), 0.01)
     start = time.perf_counter()
     try:
         with warnings.catch_warnings():
             # cvxpy warns "may be inaccurate" at a time limit; the status says it already.
             warnings.simplefilter("ignore", UserWarning)
-            prob.solve(solver=cp.HIGHS, **opts)  # type: ignore[no-untyped-call]
+            # Compile first, then give HiGHS only the time that is left: on large
+            # problems compiling takes seconds that a plain `solve` would not count.
+            data, chain, inverse = prob.get_problem_data(cp.HIGHS)
+            if deadline is not None:
+                left = deadline - time.perf_counter() - RESERVE
+                if left <= 0:
+                    return MilpOutcome("user_limit", None, None, None, time.perf_counter() - start)
+                opts["time_limit"] = left
+            solution = chain.solve_via_data(prob, data, False, False, opts)
+            prob.unpack_results(solution, chain, inverse)
     except KeyboardInterrupt:
         return MilpOutcome("interrupted", None, None, None, time.perf_counter() - start, True)
     except cp.error.SolverError as exc:
@@ -238,7 +252,7 @@ class _Loop:
             left = self.remaining()
             if left is not None and left <= 0:
                 return UNKNOWN, None, None
-            out = solve_milp(self.problem.milp, time_limit=left, mip_gap=self.mip_gap)
+            out = solve_milp(self.problem.milp, deadline=self.deadline, mip_gap=self.mip_gap)
             self.solves += 1
             self.last = out
             if out.interrupted:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path as FsPath
 from typing import Any
 
@@ -122,10 +124,38 @@ def _use_color(args: argparse.Namespace, stream: Any) -> bool:
     return bool(getattr(stream, "isatty", lambda: False)())
 
 
+@contextmanager
+def _long_integers() -> Iterator[None]:
+    """Lets figures of any size be printed while a report is rendered.
+
+    Python refuses int->str beyond 4300 digits (a guard against parsing hostile
+    numbers, which the loader has already done). The hyperperiod of a few
+    hundred coprime 64-bit periods is longer than that, and is still a true
+    figure of the report (found by fuzzing).
+    """
+    get = getattr(sys, "get_int_max_str_digits", None)
+    if get is None:  # pragma: no cover - Python without the guard
+        yield
+        return
+    previous = get()
+    sys.set_int_max_str_digits(0)
+    try:
+        yield
+    finally:
+        sys.set_int_max_str_digits(previous)
+
+
 def render(
     fmt: str, outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False
 ) -> str:
     """The report of ``outcomes`` in format ``fmt`` (``auto`` already resolved)."""
+    with _long_integers():
+        return _render(fmt, outcomes, sources, style, quiet=quiet)
+
+
+def _render(
+    fmt: str, outcomes: list[Outcome], sources: dict[str, str], style: Style, *, quiet: bool = False
+) -> str:
     if fmt == "json":
         return render_json(outcomes, sources)
     if fmt in ("junit", "sarif", "github"):
