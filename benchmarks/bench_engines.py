@@ -3,7 +3,8 @@
 Prints, for R-ROSACE scenario 1 (100 s logical) on three mappings and for a
 generated system of 100 models on 8 processors: the wall time of each engine,
 the number of processor steps (synchronisation points: one per processor per
-timestep), and the mosaik overhead per processor step.
+timestep), the CPU time of the orchestrator and of the processor processes,
+and the mosaik overhead per processor step.
 
     python benchmarks/bench_engines.py [--rrosace-ms 100000] [--generated-ms 10000]
 """
@@ -11,6 +12,7 @@ timestep), and the mosaik overhead per processor step.
 from __future__ import annotations
 
 import argparse
+import resource
 import sys
 import tempfile
 import time
@@ -41,10 +43,14 @@ def bench(
     t0 = time.perf_counter()
     want = simulate(sla, sea, impls, duration=duration, record=record, provenance=True)
     t1 = time.perf_counter()
+    c1 = time.process_time()
+    k1 = _children_cpu()
     got = simulate_mosaik(
         model, mapping, models, scenario=scenario, duration=duration, record=record, provenance=True
     )
     t2 = time.perf_counter()
+    cpu_orch = time.process_time() - c1
+    cpu_lps = _children_cpu() - k1
     steps = sum(-(-duration // p.timestep) for p in sea.processors)
     same = got.traces == want.traces and sorted(got.reads or [], key=repr) == sorted(
         want.reads or [], key=repr
@@ -52,9 +58,16 @@ def bench(
     over = (t2 - t1 - (t1 - t0)) / steps * 1e6
     print(
         f"{label:<34} {len(sea.processors):>3} LPs  inprocess {t1 - t0:7.2f} s  "
-        f"mosaik {t2 - t1:7.2f} s  {steps:>7} LP steps  "
+        f"mosaik {t2 - t1:7.2f} s (cpu: orchestrator {cpu_orch:6.2f} s, processors "
+        f"{cpu_lps:6.2f} s)  {steps:>7} LP steps  "
         f"overhead {over:7.1f} us/LP step  identical={same}"
     )
+
+
+def _children_cpu() -> float:
+    """CPU seconds of the finished processor processes (mosaik waits for them)."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main() -> None:

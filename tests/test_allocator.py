@@ -280,3 +280,33 @@ class TestCli:
         cfg.write_text("processors: two\n")
         assert main(["allocate", str(FIG9), "--config", str(cfg)]) == 2
         assert "`processors`" in capsys.readouterr().err
+
+
+class TestGeneratedSystems:
+    """The benchmark generator's constraints, which the allocator benchmark asks for."""
+
+    def test_constraints_hold_on_one_processor(self) -> None:
+        """Every emitted constraint holds with all models on one processor in dataflow order."""
+        import importlib.util
+        import sys
+        from math import gcd
+
+        from sla_sea.loader import load_sla_text
+        from sla_sea.model import Processor, Sea
+
+        path = ROOT / "benchmarks" / "generate.py"
+        spec = importlib.util.spec_from_file_location("generate", path)
+        assert spec is not None
+        assert spec.loader is not None
+        gen = importlib.util.module_from_spec(spec)
+        sys.modules.setdefault("generate", gen)
+        spec.loader.exec_module(gen)
+        model, _ = gen.generate(100, 8, 1, latency_constraints=5, coincidence_constraints=5)
+        sla = load_sla_text(model, "model.yaml")
+        assert len(sla.constraints) == 10
+        ts = 0
+        for m in sla.models:
+            ts = gcd(ts, m.period)
+        # Models are numbered layer by layer, so declaration order is dataflow order.
+        one = Sea("one", (Processor("lp0", sla.model_names, ts, timestep_given=True),))
+        assert check(sla, one).ok

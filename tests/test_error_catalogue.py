@@ -128,6 +128,12 @@ TRIGGERS: dict[str, tuple[str, str | None, LoadLimits]] = {
         _TWO_LPS,
         LoadLimits(),
     ),
+    "W401": (
+        _AB + "  C: {period: 10}\ndataflows: [A.t -> B.a]\n"
+        "constraints: [{name: c, coincidence: B, from: C}]\n",
+        "sea: s\nprocessors: {lp1: [A, B, C]}\n",
+        LoadLimits(),
+    ),
 }
 #: The checker's instance bound for the triggers: E304's pair needs 7 instances.
 OPTIONS = CheckOptions(max_instances=5)
@@ -181,11 +187,11 @@ class TestCatalogue:
         assert set(TRIGGERS) == emitted_codes()
 
     def test_reserved_codes_are_marked_reserved(self) -> None:
-        """A registered code that nothing emits says "Reserved" in its section."""
+        """Exactly the registered codes that nothing emits say "Reserved" in their section."""
         text = DOC.read_text(encoding="utf-8")
-        for code in sorted(set(CODES) - emitted_codes()):
-            section = text.split(f"## {code} ", 1)[1].split("\n## ", 1)[0]
-            assert "Reserved" in section, code
+        sections = {s[:4]: s for s in text.split("\n## ")[1:]}
+        reserved = {code for code, body in sections.items() if "Reserved" in body}
+        assert reserved == set(CODES) - emitted_codes()
 
 
 class TestTriggers:

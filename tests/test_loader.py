@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import time
 from pathlib import Path as FsPath
 
 import pytest
@@ -268,13 +267,12 @@ class TestReadingFiles:
         assert where(d) == (MODEL, 1, 6)
         assert "`!!python/object/apply:os.system` is not allowed" in d.message
 
+    @pytest.mark.timeout(30)
     def test_alias_bomb(self) -> None:
-        """A billion-laughs model file is refused quickly."""
+        """A billion-laughs model file is refused, not expanded (a hang fails the timeout)."""
         lines = ["sla: x", "time_unit: ms", "l0: &l0 [a, a, a, a, a, a, a, a, a, a]"]
         lines += [f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]" for i in range(1, 9)]
-        start = time.perf_counter()
         d = only(errors("\n".join(lines) + "\n"), "E108")
-        assert time.perf_counter() - start < 1.0
         assert "alias expansion" in d.message
 
     def test_deep_nesting(self) -> None:

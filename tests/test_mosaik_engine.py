@@ -27,6 +27,7 @@ pytest.importorskip("mosaik")
 from sla_sea.engines import ENGINES
 from sla_sea.engines.mosaik_engine import (
     MosaikJob,
+    lp_strides,
     run_jobs,
     simulate_mosaik,
     system_from_spec,
@@ -375,6 +376,76 @@ class TestIdentityRrosace:
         assert_same(got, want)
 
 
+class TestStrides:
+    """Several LP steps per mosaik step exactly when the lookahead allows it."""
+
+    @staticmethod
+    def pair(ts_a: int, ts_b: int, *, cycle: bool = True) -> tuple[Sla, Sea]:
+        """A on one LP, B on another, A -> B (and B -> A with ``cycle``)."""
+        flows = [Dataflow("A", "o", "B", "i")]
+        if cycle:
+            flows.append(Dataflow("B", "o", "A", "i"))
+        sla = Sla(
+            "pair",
+            "ms",
+            (
+                Model("A", ts_a, inputs=(Port("i"),) if cycle else (), outputs=(Port("o"),)),
+                Model("B", ts_b, inputs=(Port("i"),), outputs=(Port("o"),)),
+            ),
+            tuple(flows),
+        )
+        return sla, Sea("pair", (Processor("la", ("A",), ts_a), Processor("lb", ("B",), ts_b)))
+
+    def test_hand_worked_strides(self) -> None:
+        """lcm(ts) < ts_A + ts_B batches at the largest such multiple; otherwise per timestep."""
+        # ts 1, 2: lcm 2 < 3, the largest multiple of 2 below 3 is 2.
+        assert lp_strides(*self.pair(1, 2), 100) == [2, 2]
+        # ts 5, 20 (R-ROSACE's two LPs): 20 < 25.
+        assert lp_strides(*self.pair(5, 20), 100) == [20, 20]
+        # ts 3, 3: multiples of 3 below 6: 3, i.e. one step each, as before.
+        assert lp_strides(*self.pair(3, 3), 100) == [3, 3]
+        # ts 2, 3: lcm 6 >= 5: no common batch, each LP at its timestep.
+        assert lp_strides(*self.pair(2, 3), 100) == [2, 3]
+        # No dataflow between the LPs: one mosaik step covers the run.
+        sla, sea = self.pair(2, 3)
+        alone = Sla("alone", "ms", sla.models, ())
+        assert lp_strides(alone, sea, 100) == [102, 102]
+
+    def test_rrosace_strides(self) -> None:
+        """centralized runs in one step, fcc-reverse-order in 20 ms batches, distributed per ts."""
+        from sla_sea.loader import load_sea, load_sla
+
+        sla = load_sla(RROSACE / "model.yaml")
+        strides = {
+            m: lp_strides(sla, load_sea(RROSACE / "mappings" / f"{m}.yaml", sla), 100_000)
+            for m in ("centralized", "fcc-reverse-order", "distributed")
+        }
+        assert strides["centralized"] == [100_000]
+        assert strides["fcc-reverse-order"] == [20, 20]
+        assert strides["distributed"] == [5, 5, 5, 20, 10, 10, 10, 10, 20, 20, 20, 20, 20, 20, 5]
+
+    def test_batched_cycle_reads_in_executor_order(self) -> None:
+        """A 1 ms / 2 ms cycle run in 2 ms batches gives the executor's reads, in its order."""
+        sla, sea = self.pair(1, 2)
+        job = job_for(sla, sea, 12)
+        got, want = run_jobs([job])[0], reference(job)
+        assert got.traces == want.traces
+        assert got.reads == want.reads
+        # A (ts 1) sees B's instance at t_m only from t_m + 2 on.
+        a = [(r.time, r.source) for r in got.reads or [] if r.consumer == "A"]
+        assert a[:6] == [(0, None), (1, None), (2, 0), (3, 0), (4, 2), (5, 2)]
+
+    def test_random_systems_exercise_batching(self) -> None:
+        """Most of the 240 random systems of the identity test run batched on some LP."""
+        rng = random.Random(8)
+        batched = 0
+        for i in range(240):
+            sla, sea = random_system(rng, i)
+            strides = lp_strides(sla, sea, duration_of(sla, sea))
+            batched += any(s > p.timestep for s, p in zip(strides, sea.processors, strict=True))
+        assert batched == 164
+
+
 class TestPackaging:
     """mosaik is optional and reached only through this engine."""
 
@@ -403,5 +474,3 @@ class TestPackaging:
             [sys.executable, "-c", code], capture_output=True, text=True, check=True
         )
         assert out.stdout.strip() == "False"
-
-

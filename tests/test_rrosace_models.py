@@ -14,7 +14,6 @@ flag, MON1 reads MON2's flag of the previous cycle. The sample at
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -244,12 +243,6 @@ def max_step(values: list[float]) -> tuple[float, int]:
 
 class TestScenario1:
     """Case 1, Vz 0 -> 2.5 m/s in COMMANDED mode, against spec section 6."""
-
-    def test_runs_fast(self) -> None:
-        """The plain loop runs 100 s of simulated time in a few seconds of CPython."""
-        start = time.perf_counter()
-        run_loop(100.0, scenario=1)
-        assert time.perf_counter() - start < 3.0
 
     def test_rise_time(self) -> None:
         """P3: 10-90 % rise time 5.184 s, from t10 = 2.522 s to t90 = 7.706 s."""

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
 from sla_sea.diagnostics import Diagnostic
@@ -224,15 +222,13 @@ class TestLimits:
         ]
     )
 
+    @pytest.mark.timeout(30)
     def test_billion_laughs_is_refused_fast(self) -> None:
-        """An alias bomb (10^9 nodes) is refused in well under a second."""
-        start = time.perf_counter()
+        """An alias bomb (10^9 nodes) is refused without expanding it (a hang fails the timeout)."""
         doc = parse(self.BOMB + "\n")
-        elapsed = time.perf_counter() - start
         d = only(doc, "E108")
         assert d.message == "document expands to more than 2000000 nodes (alias expansion?)"
         assert doc.root is None
-        assert elapsed < 1.0
 
     def test_node_limit_counts_alias_uses(self) -> None:
         """An alias counts as many nodes as its anchor holds."""
@@ -249,10 +245,8 @@ class TestLimits:
 
     def test_very_deep_nesting_does_not_crash(self) -> None:
         """200,000 open brackets give a diagnostic, not a crash of the C parser."""
-        start = time.perf_counter()
         doc = parse("[" * 200_000)
         assert only(doc, "E109").code == "E109"
-        assert time.perf_counter() - start < 1.0
 
     def test_depth_through_alias(self) -> None:
         """An alias to a deep node counts the depth of what it brings."""

@@ -23,6 +23,7 @@ from sla_sea.latency import (
 )
 from sla_sea.model import Dataflow, LatencyConstraint, Sea, Sla
 from sla_sea.report import LatencyResult, Report
+from sla_sea.source import Span
 from sla_sea.timing import Placement, hyperperiod, placement
 
 
@@ -180,18 +181,15 @@ def explain(sla: Sla, sea: Sea, result: LatencyResult | CoincidenceResult) -> It
 
 
 def _hop_labels(sla: Sla, sea: Sea, hops: tuple[Dataflow, ...]) -> list[Label]:
+    # One label per mapping entry: the first hop that leaves a model explains it.
     labels: list[Label] = []
-    seen: set[tuple[str, str]] = set()
+    seen: set[Span] = set()
     for hop in hops:
-        where = placement(sea, hop)
-        key = (hop.producer, hop.consumer)
-        if key in seen:
-            continue
-        seen.add(key)
         span = sea.processor_of(hop.producer).entry_span(hop.producer)
-        if span is None:
+        if span is None or span in seen:
             continue
-        labels.append(Label(span, describe_hop(sla, sea, hop, where)))
+        seen.add(span)
+        labels.append(Label(span, describe_hop(sla, sea, hop)))
     return labels
 
 

@@ -576,6 +576,16 @@ def _yaml_error(error: yaml.YAMLError, text: str, file: str) -> Diagnostic:
             if mark is not None
             else Span.point(file)
         )
+        if "maximum nesting depth" in problem:
+            # PyYAML >= 6.0.4 stops at its own depth limit (1000) before our
+            # walker sees the document: the same fault as our E109.
+            return _error(
+                "E109",
+                "document nests deeper than the YAML parser allows",
+                span,
+                "limit reached here",
+                help="flatten the document: sla_sea's files nest a few levels only",
+            )
         secondary: tuple[Label, ...] = ()
         if error.context and error.context_mark is not None and error.problem_mark is not None:
             cm = error.context_mark

@@ -9,11 +9,16 @@ the right shape with wrong values, and documents of the wrong shape
 
 from __future__ import annotations
 
+import json
+import math
 import random
+import sys
+from pathlib import Path as FsPath
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 
+from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.loader import load_sea_text, load_sla_text
 from tests.fuzz.harness import deadline, run_library
@@ -112,3 +117,67 @@ class TestFuzzRegressions:
         with pytest.raises(LoadError) as exc:
             load_sea_text("sea: s\nprocessors: {lp1: [A, B, C]}\n# \udc80\n", sla, "p.yaml")
         assert _codes(exc) == {"E100"}
+
+
+def _primes(n: int) -> list[int]:
+    out: list[int] = []
+    k = 2
+    while len(out) < n:
+        if all(k % p for p in out if p * p <= k):
+            out.append(k)
+        k += 1
+    return out
+
+
+class TestHugeFigures:
+    """Found by ``scripts/long_fuzz.py`` (seed 0, indices 14125 and 74866)."""
+
+    def test_period_beyond_64_bit_time_is_e106(self) -> None:
+        """A 4,300-digit period is E106 (at most 2**63 - 1 ticks), not an unprintable report.
+
+        Before the fix it loaded, and rendering the report raised ``ValueError``
+        (Python's 4300-digit int->str limit); fixed in ``loader._Reader.integer``.
+        """
+        text = f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: {'9' * 4300}}}}}\n"
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "m.yaml")
+        (d,) = exc.value.diagnostics
+        assert d.code == "E106"
+        assert "at most 2**63 - 1 ticks" in d.message
+        assert "4300-digit" in d.message
+        load_sla_text(f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: {2**63 - 1}}}}}\n", "m.yaml")
+
+    def test_hyperperiod_of_5000_digits_is_printed(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """1,500 models with the first 1,500 primes as periods: the report prints its
+        hyperperiod (their product, over 4,300 digits) in JSON and text (fix in
+        ``cli.check.render``)."""
+        periods = _primes(1500)
+        model = tmp_path / "m.yaml"
+        model.write_text(
+            "sla: primes\ntime_unit: ns\nmodels:\n"
+            + "".join(f"  M{i}: {{period: {p}}}\n" for i, p in enumerate(periods)),
+            encoding="utf-8",
+        )
+        mapping = tmp_path / "p.yaml"
+        order = ", ".join(f"M{i}" for i in range(len(periods)))
+        mapping.write_text(f"sea: s\nprocessors:\n  lp1: [{order}]\n", encoding="utf-8")
+        with deadline():
+            code = main(["check", str(model), str(mapping), "--format", "json"])
+        out = capsys.readouterr().out
+        # Python's json refuses to parse the number too: lift its guard to read it back.
+        previous = sys.get_int_max_str_digits()
+        sys.set_int_max_str_digits(0)
+        try:
+            doc = json.loads(out)
+            expected = str(math.prod(periods))
+            digits = len(str(doc["hyperperiod"]))
+        finally:
+            sys.set_int_max_str_digits(previous)
+        assert code == 0
+        assert doc["hyperperiod"] == math.prod(periods)
+        assert digits > 4300
+        with deadline():
+            assert main(["check", str(model), str(mapping), "--no-color"]) == 0
+        assert expected in capsys.readouterr().out

@@ -227,6 +227,11 @@ def solve_milp(milp: Milp, *, deadline: float | None, mip_gap: float) -> MilpOut
         full[ix] = np.asarray(v.value).ravel()
     values = tuple(float(v) for v in full)
     objective = float(prob.value) + milp.constant if prob.value is not None else None
+    bound = getattr(info, "mip_dual_bound", None)
+    if objective is not None and bound is not None and math.isfinite(bound):
+        # HiGHS's own gap is relative to the objective without `milp.constant`
+        # (traffic is shifted by the dataflow count), so recompute it unshifted.
+        gap = max(0.0, objective - (bound + milp.constant)) / max(abs(objective), 1e-9)
     if gap is not None and (math.isnan(gap) or gap > 1e30):  # NaN/inf: no bound
         gap = None
     return MilpOutcome(status, values, objective, None if gap is None else float(gap), seconds)
@@ -247,29 +252,54 @@ class _Loop:
         return None if self.deadline is None else self.deadline - time.perf_counter()
 
     def run(self) -> tuple[str, Sea | None, Report | None]:
-        """``(status, verified sea or None, its report)``."""
+        """``(status, verified sea or None, its report)``.
+
+        With constraints left to the cut loop and a time limit, one solve may
+        not take all the time left: its incumbent can break a lazy constraint,
+        and a cut then needs time for another solve. So each solve gets half
+        the remaining time until a proposal passes (all of it when little is
+        left, or once one has passed), and the best
+        verified mapping is kept while later solves try to improve on it.
+        """
+        # Halve only while the last proposal was cut (or before the first one).
+        halve = any(not e.exact for e in self.problem.encodings)
+        best: tuple[MilpOutcome, Sea, Report] | None = None
+
+        def give_up(status: str) -> tuple[str, Sea | None, Report | None]:
+            if best is None:
+                return status, None, None
+            self.last = best[0]
+            return FEASIBLE, best[1], best[2]
+
         while True:
             left = self.remaining()
             if left is not None and left <= 0:
-                return UNKNOWN, None, None
-            out = solve_milp(self.problem.milp, deadline=self.deadline, mip_gap=self.mip_gap)
+                return give_up(UNKNOWN)
+            share = self.deadline
+            if halve and left is not None and left > 4 * RESERVE + 2.0:
+                share = time.perf_counter() + left / 2
+            out = solve_milp(self.problem.milp, deadline=share, mip_gap=self.mip_gap)
             self.solves += 1
             self.last = out
             if out.interrupted:
                 self.interrupted = True
-                return UNKNOWN, None, None
+                return give_up(UNKNOWN)
             if out.status == "infeasible":
-                return INFEASIBLE, None, None
+                # Cuts only remove invalid mappings: a verified one stays optimal so far.
+                return give_up(INFEASIBLE)
             if out.values is None:
                 if out.status in ("user_limit",):
-                    return UNKNOWN, None, None
-                return ERROR, None, None
+                    if share != self.deadline:
+                        halve = False
+                        continue
+                    return give_up(UNKNOWN)
+                return give_up(ERROR)
             sea = decode(self.problem, out.values)
             try:
                 verdict = verify(self.problem, sea)
             except KeyboardInterrupt:
                 self.interrupted = True
-                return UNKNOWN, None, None
+                return give_up(UNKNOWN)
             if verdict.errors:
                 msg = "the checker cannot verify the proposed mapping: " + "; ".join(verdict.errors)
                 raise AllocationError(msg)
@@ -278,8 +308,20 @@ class _Loop:
                 msg = "internal error: the decoded mapping breaks " + "; ".join(broken)
                 raise AllocationError(msg)
             if verdict.ok:
-                proven = out.status == "optimal"
-                return (OPTIMAL if proven else FEASIBLE), sea, verdict.report
+                if out.status == "optimal":
+                    return OPTIMAL, sea, verdict.report
+                better = (
+                    best is None
+                    or best[0].objective is None
+                    or (out.objective is not None and out.objective < best[0].objective)
+                )
+                if better:
+                    best = (out, sea, verdict.report)
+                if share == self.deadline:
+                    return give_up(UNKNOWN)
+                halve = False
+                continue
+            halve = any(not e.exact for e in self.problem.encodings)
             for name, nogood in verdict.cuts:
                 self.problem.cuts += 1
                 self.problem.add_nogood(nogood, f"cut{self.problem.cuts}[{name}]")

@@ -14,10 +14,12 @@ absence raises :class:`MosaikMissingError`.
 
 from __future__ import annotations
 
+import heapq
 import sys
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from math import gcd
+from operator import attrgetter
 from pathlib import Path as FsPath
 from types import MappingProxyType, ModuleType
 from typing import Any
@@ -220,6 +222,7 @@ def run_jobs(
         return f"slot{i}" if shared else jobs[j].sea.processors[i].name
 
     entries: dict[str, list[dict[str, Any]]] = {}
+    strides = [lp_strides(job.sla, job.sea, job.duration) for job in jobs]
     for j, job in enumerate(jobs):
         base: dict[str, Any] = {
             "models": job.models,
@@ -235,7 +238,7 @@ def run_jobs(
             base["spec"] = system_spec(job.sla, job.sea)
         for i, proc in enumerate(job.sea.processors):
             entries.setdefault(slot(j, i), []).append(
-                {**base, "key": str(j), "processor": proc.name}
+                {**base, "key": str(j), "processor": proc.name, "stride": strides[j][i]}
             )
     addresses = dict(addresses or {})
     unknown = sorted(set(addresses) - set(entries))
@@ -275,7 +278,8 @@ def run_jobs(
                     entity[(j, index[a.name])],
                     entity[(j, index[b.name])],
                     (src, attr_name(str(j), df.consumer, df.input)),
-                    time_shifted=a.timestep,
+                    # The producer's stride is its lookahead (see lp_strides).
+                    time_shifted=strides[j][index[a.name]],
                     # mosaik needs a first value on a shifted connection;
                     # None leaves the port's initial value in place.
                     initial_data={src: None},
@@ -287,6 +291,39 @@ def run_jobs(
     for j, job in enumerate(jobs):
         _fill_run(job, runs[j], [results[(j, i)] for i in range(len(job.sea.processors))])
     return runs
+
+
+def lp_strides(sla: Sla, sea: Sea, duration: int) -> list[int]:
+    """Logical time each processor covers per mosaik step (its synchronisation period).
+
+    By default a processor synchronises at every timestep and publishes with
+    lookahead ``ts_A``. When a common batch ``B`` (a multiple of every
+    timestep) is smaller than ``ts_A + ts_B`` for every inter-processor
+    dataflow ``A -> B``, each processor can run ``B / ts`` LP steps per mosaik
+    step instead: consumer ``B``'s last step in batch ``[T, T + B)``, at
+    ``T + B - ts_B``, reads producer instances ``t_m <= T + B - ts_B - ts_A <
+    T``, all in producer batches that ended by ``T`` and reach it over a
+    connection shifted by ``B``. Without inter-processor dataflows one mosaik
+    step runs the whole duration.
+    """
+    steps = [p.timestep for p in sea.processors]
+    common = 1
+    for ts in steps:
+        common = common * ts // gcd(common, ts)
+    whole = max(common, -(-duration // common) * common)
+    bound: int | None = None
+    for df in sla.dataflows:
+        a = sea.processor_of(df.producer)
+        b = sea.processor_of(df.consumer)
+        if a.name != b.name:
+            pair = a.timestep + b.timestep
+            bound = pair if bound is None else min(bound, pair)
+    if bound is None:
+        return [whole] * len(steps)
+    if common >= bound:
+        return steps
+    batch = min((bound - 1) // common * common, whole)
+    return [batch] * len(steps)
 
 
 def _check_record(job: MosaikJob) -> None:
@@ -334,9 +371,21 @@ def _fill_run(job: MosaikJob, run: Run, results: list[dict[str, Any]]) -> None:
         run.traces[r] = trace
     if job.provenance:
         # The executor's order: by instant, then processor, then model order.
-        reads: list[tuple[int, int, int, ObservedRead]] = []
-        for i, res in enumerate(results):
-            for n, (consumer, port, t, src) in enumerate(res["reads"] or ()):
-                reads.append((t, i, n, ObservedRead(consumer, port, t, src)))
-        reads.sort(key=lambda r: (r[0], r[1], r[2]))
-        run.reads = [r[3] for r in reads]
+        # Each processor's reads are already by instant, then model order, and
+        # the merge keeps the processor order among equal instants.
+        streams = [_reads_of(res) for res in results]
+        if len(streams) == 1:
+            run.reads = streams[0]
+        else:
+            run.reads = list(heapq.merge(*streams, key=attrgetter("time")))
+
+
+def _reads_of(res: Mapping[str, Any]) -> list[ObservedRead]:
+    """The reads of one processor, from their flat ``[port, t, source, ...]`` form."""
+    ports = [(str(c), str(p)) for c, p in res["read_ports"]]
+    flat = res["reads"] or []
+    reads: list[ObservedRead] = []
+    for k in range(0, len(flat), 3):
+        consumer, port = ports[flat[k]]
+        reads.append(ObservedRead(consumer, port, flat[k + 1], flat[k + 2]))
+    return reads

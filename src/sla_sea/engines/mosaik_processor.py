@@ -59,8 +59,8 @@ class _Job:
     period: int
     offset: int
     impl: Implementation
-    #: (port, producer, output, remote)
-    inputs: list[tuple[str, str, str, bool]]
+    #: (port, producer, output, remote, read-port index)
+    inputs: list[tuple[str, str, str, bool, int]]
     outputs: tuple[str, ...]
 
 
@@ -70,6 +70,9 @@ class _Lp:
 
     key: str
     timestep: int
+    #: Logical time covered by one mosaik step: the timestep, or a batch of
+    #: several LP steps when the engine found the lookahead to allow it.
+    stride: int
     duration: int
     jobs: list[_Job]
     channels: dict[tuple[str, str], _Channel]
@@ -78,7 +81,12 @@ class _Lp:
     published: set[tuple[str, str]]
     recorded: set[tuple[str, str]]
     history: dict[str, list[tuple[int, Value]]]
-    reads: list[tuple[str, str, int, int | None]] | None
+    #: Flat ``[port index, t, source, ...]``: three ints a read keep the
+    #: results message small and quick to decode (half a million reads).
+    reads: list[int | None] | None
+    #: Port index -> ``[consumer, input]``.
+    read_ports: list[list[str]] = field(default_factory=list)
+    #: Published attribute -> ``[[t_m, value], ...]`` produced in this step.
     updated: dict[str, list[Any]] = field(default_factory=dict)
     #: Input attribute name -> channel key.
     attr_in: dict[str, tuple[str, str]] = field(default_factory=dict)
@@ -132,12 +140,14 @@ def build_lp(entry: Mapping[str, Any]) -> _Lp:
     jobs: list[_Job] = []
     channels: dict[tuple[str, str], _Channel] = {}
     attr_in: dict[str, tuple[str, str]] = {}
+    read_ports: list[list[str]] = []
     for name in proc.order:
         m = sla.model(name)
-        inputs: list[tuple[str, str, str, bool]] = []
+        inputs: list[tuple[str, str, str, bool, int]] = []
         for df in sla.inputs_of(name):
             remote = df.producer not in mine
-            inputs.append((df.input, df.producer, df.output, remote))
+            inputs.append((df.input, df.producer, df.output, remote, len(read_ports)))
+            read_ports.append([name, df.input])
             if remote:
                 initial = sla.initial_value(df)
                 channels[(name, df.input)] = _Channel(
@@ -159,6 +169,7 @@ def build_lp(entry: Mapping[str, Any]) -> _Lp:
     return _Lp(
         key=key,
         timestep=proc.timestep,
+        stride=int(entry.get("stride") or proc.timestep),
         duration=int(entry["duration"]),
         jobs=jobs,
         channels=channels,
@@ -167,53 +178,62 @@ def build_lp(entry: Mapping[str, Any]) -> _Lp:
         recorded=recorded,
         history={f"{m}.{p}": [] for m, p in recorded},
         reads=[] if entry.get("provenance") else None,
+        read_ports=read_ports,
         attr_in=attr_in,
     )
 
 
 def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
-    """Buffer what arrived, then, if ``lp`` acts at ``t``, run one LP step (formalism 3)."""
+    """Buffer what arrived, then, if ``lp`` acts at ``t``, run its steps in ``[t, t + stride)``."""
     lp.updated = {}
     for attr, by_source in received.items():
         key = lp.attr_in.get(attr)
         if key is None:
             continue
         ch = lp.channels[key]
-        for item in by_source.values():
+        for batch in by_source.values():
             # None is the initial data that mosaik requires on a
             # time-shifted connection: the port's initial value stands.
-            if item is None:
+            if batch is None:
                 continue
-            sent = int(item[0])
-            if sent > ch.last_seen:
-                ch.last_seen = sent
-                ch.pending.append((sent, decode_value(item[1])))
-    if t % lp.timestep or t >= lp.duration:
+            for sent_raw, value in batch:
+                sent = int(sent_raw)
+                if sent > ch.last_seen:
+                    ch.last_seen = sent
+                    ch.pending.append((sent, decode_value(value)))
+    if t % lp.stride or t >= lp.duration:
         return
+    for instant in range(t, min(t + lp.stride, lp.duration), lp.timestep):
+        _lp_step(lp, instant)
+
+
+def _lp_step(lp: _Lp, t: int) -> None:
+    """One LP step at ``t`` (formalism 3): accept what became visible, then run the models."""
     for ch in lp.channels.values():
         while ch.pending and ch.pending[0][0] + ch.delay <= t:
             ch.source, ch.value = ch.pending.popleft()
     latest = lp.latest
+    reads = lp.reads
     for job in lp.jobs:
         if t < job.offset or (t - job.offset) % job.period:
             continue
         values: dict[str, Value] = {}
-        for port, producer, output, remote in job.inputs:
+        for port, producer, output, remote, index in job.inputs:
             src: int | None
             if remote:
                 ch = lp.channels[(job.name, port)]
                 values[port], src = ch.value, ch.source
             else:
                 values[port], src = latest[(producer, output)]
-            if lp.reads is not None:
-                lp.reads.append((job.name, port, t, src))
+            if reads is not None:
+                reads.extend((index, t, src))
         outputs = job.impl.step(t, values)
         for port in job.outputs:
             v = outputs[port]
             k = (job.name, port)
             latest[k] = (v, t)
             if k in lp.published:
-                lp.updated[attr_name(lp.key, job.name, port)] = [t, v]
+                lp.updated.setdefault(attr_name(lp.key, job.name, port), []).append([t, v])
             if k in lp.recorded:
                 lp.history[f"{job.name}.{port}"].append((t, v))
 
@@ -245,7 +265,7 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         for entry in sim_params.get("entities") or []:
             lp = build_lp(entry)
             self.lps[lp.key] = lp
-            g = gcd(g, lp.timestep)
+            g = gcd(g, lp.stride)
             attrs.extend(lp.attr_in)
             attrs.extend(attr_name(lp.key, m, p) for m, p in sorted(lp.published))
         self.step_size = g or 1
@@ -278,7 +298,7 @@ class ProcessorSim(mosaik_api_v3.Simulator):
     def results(self, key: str) -> dict[str, Any]:
         """What processor ``key`` observed: reads and the history of recorded outputs."""
         lp = self.lps[key]
-        return {"reads": lp.reads, "history": lp.history}
+        return {"reads": lp.reads, "read_ports": lp.read_ports, "history": lp.history}
 
 
 def main() -> None:
