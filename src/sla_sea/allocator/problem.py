@@ -19,6 +19,7 @@ import heapq
 import itertools
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cache
 from math import gcd, lcm
 
 from sla_sea.allocator.config import AllocationOptions
@@ -41,6 +42,11 @@ MAX_COMBINATIONS = 4096
 MAX_REDUCE = 1024
 #: Cap on the simple paths of a ``from:`` coincidence group (as the checker's).
 MAX_PATHS = 10_000
+#: Groups with more paths than this, or more combinations than ``MAX_COMBINATIONS``,
+#: are encoded pairwise through path profiles (``encode_pairwise``).
+PAIRWISE_PATHS = 2
+#: Above this many delay combinations on one path, a group is left to the cut loop.
+MAX_PATH_COMBINATIONS = 20_000
 
 
 class AllocationError(Exception):
@@ -79,11 +85,21 @@ def delay_domain(sla: Sla, df: Dataflow, candidates: Sequence[int]) -> tuple[int
 
 
 def _rule(sla: Sla, df: Dataflow, delay: int) -> ReadRule:
+    return _rule_of(df, delay, *_timing(sla, df))
+
+
+def _timing(sla: Sla, df: Dataflow) -> tuple[int, int, int, int]:
     prod = sla.model(df.producer)
     cons = sla.model(df.consumer)
+    return prod.period, prod.offset, cons.period, cons.offset
+
+
+@cache
+def _rule_of(df: Dataflow, delay: int, tp: int, op: int, tc: int, oc: int) -> ReadRule:
+    # Cached per hop and delay: every path through the hop shares the object.
     # The placement label does not enter the arithmetic; only the delay does.
     where = Placement.BEFORE if delay == 0 else Placement.REMOTE
-    return ReadRule(df, where, delay, prod.period, prod.offset, cons.period, cons.offset)
+    return ReadRule(df, where, delay, tp, op, tc, oc)
 
 
 @dataclass(frozen=True, slots=True)
