@@ -1,6 +1,5 @@
 site_name: sla_sea
 site_description: Check, before running it, that a distributed co-simulation keeps its latency and coincidence constraints.
-repo_url: https://github.com/sla-sea/sla_sea
 docs_dir: docs
 strict: true
 theme:

@@ -11,6 +11,7 @@ Laws:
 from __future__ import annotations
 
 import itertools
+from unittest import mock
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -33,7 +34,8 @@ from sla_sea.model import (
 
 pytest.importorskip("cvxpy")
 
-from sla_sea.allocator import allocate
+from sla_sea.allocator import AllocationResult, allocate
+from sla_sea.allocator import problem as problem_module
 from sla_sea.allocator.verify import max_load, traffic
 
 pytestmark = pytest.mark.property
@@ -87,6 +89,23 @@ def small_slas(draw: st.DrawFn) -> Sla:
             paths = (Path((df,)), Path((into[0],)))
             constraints.append(CoincidenceConstraint("coinc", df.consumer, paths=paths))
             break
+    # A group of three paths (one- and two-hop, possibly sharing hops): pairwise-encoded.
+    if draw(st.booleans()):
+        for c in sorted({d.consumer for d in dfs}):
+            cands = [Path((d,)) for d in dfs if d.consumer == c] + [
+                Path((a, b))
+                for b in dfs
+                if b.consumer == c
+                for a in dfs
+                if a.consumer == b.producer and a.producer != c
+            ]
+            if len(cands) >= 3:
+                picks = draw(st.lists(st.sampled_from(cands), min_size=3, max_size=3, unique=True))
+                tol = draw(st.sampled_from((0, 0, 5, 10)))
+                constraints.append(
+                    CoincidenceConstraint("coinc3", c, paths=tuple(picks), tolerance=tol)
+                )
+                break
     return Sla("random", "ms", models, tuple(dfs), tuple(constraints))
 
 
@@ -132,12 +151,26 @@ class TestAllocatorAgainstBruteForce:
     @given(small_slas(), st.sampled_from(("traffic", "balance", "processors")))
     def test_finds_the_brute_force_optimum(self, sla: Sla, objective: str) -> None:
         """The allocator finds a valid mapping exactly when one exists, with the optimal value."""
-        valid = brute_force(sla, 2)
-        result = allocate(sla, 2, objective=objective, explain=False)
-        if not valid:
-            assert result.status == "infeasible"
-            return
-        assert result.sea is not None, result.message
-        assert is_valid(sla, result.sea)
-        best = min(value(sla, s, objective) for s in valid)
-        assert value(sla, result.sea, objective) == pytest.approx(best, rel=1e-3, abs=1e-6)
+        _agrees_with_brute_force(sla, objective)
+
+    @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(small_slas(), st.sampled_from(("traffic", "balance")))
+    def test_pairwise_encoding_matches_brute_force(self, sla: Sla, objective: str) -> None:
+        """With every group encoded through its pairs of paths, no cut is needed and answers agree."""
+        with mock.patch.object(problem_module, "PAIRWISE_PATHS", 1):
+            result = _agrees_with_brute_force(sla, objective)
+        if result.status == "optimal":
+            assert result.cuts == 0
+
+
+def _agrees_with_brute_force(sla: Sla, objective: str) -> AllocationResult:
+    valid = brute_force(sla, 2)
+    result = allocate(sla, 2, objective=objective, explain=False)
+    if not valid:
+        assert result.status == "infeasible"
+        return result
+    assert result.sea is not None, result.message
+    assert is_valid(sla, result.sea)
+    best = min(value(sla, s, objective) for s in valid)
+    assert value(sla, result.sea, objective) == pytest.approx(best, rel=1e-3, abs=1e-6)
+    return result

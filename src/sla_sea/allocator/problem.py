@@ -25,6 +25,7 @@ from math import gcd, lcm
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.coincidence import group_paths
 from sla_sea.model import (
+    CoincidenceConstraint,
     Constraint,
     Dataflow,
     LatencyConstraint,
@@ -184,6 +185,59 @@ def constraint_hops(paths: Sequence[Path]) -> tuple[Dataflow, ...]:
 #: A partial assignment of delays to hops: ``((dataflow, delay), ...)``.
 NoGood = tuple[tuple[Dataflow, int], ...]
 
+#: A path's latency at each steady consumer instance, indexed by the consumer
+#: instance number ``k`` (instant ``offset + k * period``) modulo the path's
+#: window in consumer periods. Two paths with equal profiles behave identically.
+Profile = tuple[int, ...]
+
+
+def path_profile(sla: Sla, path: Path, delays: Mapping[Dataflow, int]) -> Profile:
+    """The latency profile of ``path`` when its hops have ``delays`` (see ``Profile``)."""
+    ch = _Chain.of(sla, path, delays)
+    cons = sla.model(path.consumer)
+    n = ch.window // cons.period
+    t = first_instance_at_or_after(cons.offset, cons.period, ch.steady_from)
+    k0 = (t - cons.offset) // cons.period
+    lat = [0] * n
+    for i in range(n):
+        o = ch.origin(t)
+        assert o is not None
+        lat[(k0 + i) % n] = t - o
+        t += cons.period
+    return tuple(lat)
+
+
+def profiles_coincide(a: Profile, b: Profile, tolerance: int) -> bool:
+    """Whether two paths with these profiles are within ``tolerance`` at every steady instance.
+
+    Origins differ by the latencies' difference; both profiles are periodic in
+    the consumer instance number, so one common period covers every instance.
+    """
+    na, nb = len(a), len(b)
+    return all(abs(a[k % na] - b[k % nb]) <= tolerance for k in range(lcm(na, nb)))
+
+
+@dataclass(frozen=True, slots=True)
+class PathCode:
+    """One path of a pairwise-encoded group: which delays give which profile."""
+
+    path: Path
+    hops: tuple[Dataflow, ...]
+    #: Distinct profiles of the path over all its delay combinations.
+    profiles: tuple[Profile, ...]
+    #: ``(partial assignment, profile index)``: every completion has that profile.
+    implications: tuple[tuple[NoGood, int], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class PairwiseEncoding:
+    """A coincidence group as its pairs of paths (exact; ``docs/allocation.md``)."""
+
+    paths: tuple[PathCode, ...]
+    #: ``(i, q, j, profiles of path j within tolerance of profile q of path i)``,
+    #: only where that is not every profile of ``j``.
+    support: tuple[tuple[int, int, int, tuple[int, ...]], ...]
+
 
 @dataclass(frozen=True, slots=True)
 class ConstraintEncoding:
@@ -197,6 +251,91 @@ class ConstraintEncoding:
     combinations: int
     #: Forbidden partial delay assignments (an empty one: the constraint never holds).
     nogoods: tuple[NoGood, ...] = ()
+    #: Groups encoded through their pairs of paths instead of ``nogoods``.
+    pairwise: PairwiseEncoding | None = None
+
+
+def _implications(
+    hops: Sequence[Dataflow], domains: Sequence[tuple[int, ...]], profile_of: Mapping[tuple[int, ...], int]
+) -> tuple[tuple[NoGood, int], ...]:
+    """Shortest prefixes (in the better of two hop orders) that fix the profile."""
+
+    def split(order: Sequence[int]) -> list[tuple[NoGood, int]]:
+        out: list[tuple[NoGood, int]] = []
+        # Depth-first over a prefix tree of the hops in ``order``.
+        stack: list[tuple[int, list[tuple[int, ...]]]] = [(0, list(profile_of))]
+        while stack:
+            depth, combos = stack.pop()
+            seen = {profile_of[k] for k in combos}
+            if len(seen) == 1:
+                k = combos[0]
+                fixed = tuple((hops[i], k[i]) for i in order[:depth])
+                out.append((fixed, seen.pop()))
+                continue
+            i = order[depth]
+            branches: dict[int, list[tuple[int, ...]]] = {}
+            for k in combos:
+                branches.setdefault(k[i], []).append(k)
+            stack.extend((depth + 1, b) for b in branches.values())
+        return out
+
+    n = len(hops)
+    forward = split(range(n))
+    backward = split(range(n - 1, -1, -1))
+    return tuple(forward if len(forward) <= len(backward) else backward)
+
+
+def encode_pairwise(
+    sla: Sla, c: CoincidenceConstraint, paths: Sequence[Path], candidates: Sequence[int]
+) -> PairwiseEncoding | None:
+    """The group as pairs of paths, or None when one path has too many delay combinations.
+
+    ``max - min <= tol`` over the group iff every pair is within ``tol``, and a
+    pair's verdict depends only on the two paths' profiles (the read rule makes
+    each path's latency periodic once it is steady; ``docs/allocation.md``).
+    """
+    codes: list[PathCode] = []
+    for p in paths:
+        hops = constraint_hops((p,))
+        domains = [delay_domain(sla, h, candidates) for h in hops]
+        count = 1
+        for d in domains:
+            count *= len(d)
+        if count > MAX_PATH_COMBINATIONS:
+            return None
+        index: dict[Profile, int] = {}
+        profile_of: dict[tuple[int, ...], int] = {}
+        for combo in itertools.product(*domains):
+            prof = path_profile(sla, p, dict(zip(hops, combo, strict=True)))
+            profile_of[combo] = index.setdefault(prof, len(index))
+        codes.append(PathCode(p, hops, tuple(index), _implications(hops, domains, profile_of)))
+    support: list[tuple[int, int, int, tuple[int, ...]]] = []
+    for i, j in itertools.permutations(range(len(codes)), 2):
+        compat = _compatible(codes[i].profiles, codes[j].profiles, c.tolerance)
+        every = len(codes[j].profiles)
+        support.extend((i, q, j, ok) for q, ok in enumerate(compat) if len(ok) < every)
+    return PairwiseEncoding(tuple(codes), tuple(support))
+
+
+def _compatible(
+    a: Sequence[Profile], b: Sequence[Profile], tolerance: int
+) -> list[tuple[int, ...]]:
+    """For each profile of ``a``, the indices of the profiles of ``b`` within ``tolerance``."""
+    import numpy as np
+
+    na, nb = len(a[0]), len(b[0])
+    span = lcm(na, nb)
+    ka = np.arange(span) % na
+    kb = np.arange(span) % nb
+    big_a = np.asarray(a, dtype=np.int64)[:, ka]
+    big_b = np.asarray(b, dtype=np.int64)[:, kb]
+    out: list[tuple[int, ...]] = []
+    chunk = max(1, 2_000_000 // max(1, len(b) * span))
+    for start in range(0, len(a), chunk):
+        block = big_a[start : start + chunk]
+        ok = (np.abs(block[:, None, :] - big_b[None, :, :]) <= tolerance).all(axis=2)
+        out.extend(tuple(int(v) for v in np.flatnonzero(row)) for row in ok)
+    return out
 
 
 def encode_constraint(
@@ -206,7 +345,9 @@ def encode_constraint(
 
     Forbidden combinations are generalised greedily: a hop is dropped from a
     no-good when every delay it can take is forbidden with the others fixed,
-    which keeps each row as strong as is valid.
+    which keeps each row as strong as is valid. Coincidence groups of more
+    than ``PAIRWISE_PATHS`` paths, or too many combinations, are encoded
+    through their pairs of paths instead (``encode_pairwise``).
     """
     paths = constraint_paths(sla, c)
     hops = constraint_hops(paths)
@@ -214,6 +355,14 @@ def encode_constraint(
     count = 1
     for d in domains:
         count *= len(d)
+    if isinstance(c, CoincidenceConstraint) and (
+        len(paths) > PAIRWISE_PATHS or count > max_combinations
+    ):
+        if len(paths) < 2:
+            return ConstraintEncoding(c, paths, hops, True, count)
+        pw = encode_pairwise(sla, c, paths, candidates)
+        if pw is not None:
+            return ConstraintEncoding(c, paths, hops, True, count, pairwise=pw)
     if count > max_combinations:
         return ConstraintEncoding(c, paths, hops, exact=False, combinations=count)
     verdict: dict[tuple[int, ...], bool] = {}
@@ -318,6 +467,27 @@ class AllocationProblem:
             for k, v in self.indicator[(df, d)].items():
                 coeffs[k] = coeffs.get(k, 0.0) + v
         self.milp.add(coeffs, None, len(nogood) - 1, name)
+
+
+def _add_pairwise(problem: AllocationProblem, name: str, pw: PairwiseEncoding) -> None:
+    """Profile binaries per path, the delays that imply them, and each pair's support rows."""
+    milp = problem.milp
+    y: list[list[int]] = []
+    for i, code in enumerate(pw.paths):
+        ys = [milp.var(f"profile[{name},{i}]={q}") for q in range(len(code.profiles))]
+        y.append(ys)
+        milp.add(dict.fromkeys(ys, 1.0), 1, 1, f"one_profile[{name},{i}]")
+        for partial, q in code.implications:
+            # These delays together force profile q: sum(delta) - y_q <= |partial| - 1.
+            coeffs: dict[int, float] = {ys[q]: -1.0}
+            for df, d in partial:
+                for k, v in problem.indicator[(df, d)].items():
+                    coeffs[k] = coeffs.get(k, 0.0) + v
+            milp.add(coeffs, None, len(partial) - 1, f"implies[{name},{i},{q}]")
+    for i, q, j, ok in pw.support:
+        milp.add(
+            {y[i][q]: 1.0, **{y[j][r]: -1.0 for r in ok}}, None, 0, f"pair[{name},{i}={q},{j}]"
+        )
 
 
 def model_load(sla: Sla, name: str) -> float:
@@ -558,6 +728,8 @@ def build_problem(
     for enc in encodings:
         for i, ng in enumerate(enc.nogoods):
             problem.add_nogood(ng, f"{enc.constraint.name}#{i}")
+        if enc.pairwise is not None:
+            _add_pairwise(problem, enc.constraint.name, enc.pairwise)
 
     if feasibility:
         return problem
