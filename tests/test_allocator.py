@@ -16,6 +16,7 @@ from sla_sea.model import (
     Processor,
     Sea,
     Sla,
+    default_timestep,
 )
 
 pytest.importorskip("cvxpy")
@@ -205,6 +206,117 @@ class TestEncoding:
         assert forbidden == {(0, 10), (10, 0)}
 
 
+MESH = """
+sla: mesh
+time_unit: ms
+models:
+  S: {period: 10, outputs: [o], cost: 1.0}
+  A: {period: 20, inputs: [s], outputs: [o], cost: 2.0}
+  B: {period: 10, inputs: [s, a], outputs: [o], cost: 1.0}
+  C: {period: 20, inputs: [a, b, s], outputs: [o], cost: 2.0}
+  K: {period: 40, inputs: [c, b], outputs: [o], cost: 4.0}
+dataflows: ["S.o -> A.s", "S.o -> B.s", "A.o -> B.a", "A.o -> C.a", "B.o -> C.b",
+            "S.o -> C.s", "C.o -> K.c", "B.o -> K.b"]
+constraints:
+  - {name: mesh, coincidence: K, from: S, tolerance: 10}
+"""
+
+
+def _all_mappings(sla: Sla, processors: int) -> list[Sea]:
+    """Every SEA on at most ``processors`` processors with gcd-rule timesteps."""
+    import itertools
+    from math import gcd
+
+    names = sla.model_names
+    out: list[Sea] = []
+    for assign in itertools.product(range(processors), repeat=len(names)):
+        groups = [
+            [m for m, a in zip(names, assign, strict=True) if a == p] for p in range(processors)
+        ]
+        groups = [g for g in groups if g]
+        for orders in itertools.product(*(itertools.permutations(g) for g in groups)):
+            procs = []
+            for i, o in enumerate(orders):
+                ts = 0
+                for m in o:
+                    ts = gcd(ts, sla.model(m).period)
+                procs.append(Processor(f"lp{i + 1}", o, ts))
+            out.append(Sea("all", tuple(procs)))
+    return out
+
+
+class TestPairwiseEncoding:
+    def test_from_group_is_exact_and_needs_no_cut(self) -> None:
+        """A six-path `from:` group is encoded pairwise: one solve, no cut, the optimum."""
+        from sla_sea.loader import load_sla_text
+
+        sla = load_sla_text(MESH, "model.yaml")
+        _, cands = candidate_timesteps(sla)
+        enc = encode_constraint(sla, sla.constraints[0], cands)
+        assert enc.exact
+        assert enc.pairwise is not None
+        assert len(enc.pairwise.paths) == 6
+        valid = [sea for sea in _all_mappings(sla, 2) if check(sla, sea).ok]
+        best = min(max(loads(sla, sea).values()) for sea in valid)
+        r = allocate(sla, 2, objective="balance", exact=True, explain=False)
+        assert r.status == "optimal"
+        assert (r.solves, r.cuts) == (1, 0)
+        assert r.sea is not None and check(sla, r.sea).ok
+        assert max(loads(sla, r.sea).values()) == pytest.approx(best)
+
+    def test_encoding_agrees_with_checker_on_the_mesh(self) -> None:
+        """On every 2-processor mapping, the pairwise rows accept what the checker accepts."""
+        from sla_sea.loader import load_sla_text
+        from sla_sea.timing import read_rule
+
+        sla = load_sla_text(MESH, "model.yaml")
+        _, cands = candidate_timesteps(sla)
+        enc = encode_constraint(sla, sla.constraints[0], cands)
+        assert enc.pairwise is not None
+        verdicts = set()
+        for sea in _all_mappings(sla, 2):
+            delays = {h: read_rule(sla, sea, h).delay for h in enc.hops}
+            accepted = enc.pairwise.violated_pair(delays) is None
+            assert accepted == check(sla, sea).ok
+            verdicts.add(accepted)
+        assert verdicts == {True, False}
+
+    def test_generated_ten_path_group_agrees_with_checker(self) -> None:
+        """The generated ten-path `from:` group: the rows match the checker on random mappings."""
+        import random
+
+        from sla_sea.timing import read_rule
+
+        sla = _generated(100)
+        group = next(c for c in sla.constraints if c.name == "coin3")
+        _, cands = candidate_timesteps(sla)
+        enc = encode_constraint(sla, group, cands)
+        assert enc.exact and enc.pairwise is not None
+        assert len(enc.pairwise.paths) == 10
+        sub = Sla(sla.name, sla.time_unit, sla.models, sla.dataflows, (group,))
+        rng = random.Random(7)
+        seen = set()
+        names = sla.model_names
+        for trial in range(60):
+            # Few processors and a shuffled order: both verdicts occur.
+            k = 1 + trial % 3
+            assign = {m: rng.randrange(k) for m in names}
+            procs = []
+            for p in range(k):
+                members = [m for m in names if assign[m] == p]
+                if rng.random() < 0.5:
+                    rng.shuffle(members)
+                if members:
+                    ts = default_timestep(tuple(sla.model(m).period for m in members))
+                    procs.append(Processor(f"lp{p}", tuple(members), ts))
+            sea = Sea("random", tuple(procs))
+            delays = {h: read_rule(sla, sea, h).delay for h in enc.hops}
+            accepted = enc.pairwise.violated_pair(delays) is None
+            assert accepted == check(sub, sea).ok
+            seen.add(accepted)
+        assert seen == {True, False}
+
+
 class TestOutput:
     def test_mapping_text(self) -> None:
         """The mapping file has the header, flow lists, and explicit timesteps only when given."""
@@ -287,22 +399,9 @@ class TestGeneratedSystems:
 
     def test_constraints_hold_on_one_processor(self) -> None:
         """Every emitted constraint holds with all models on one processor in dataflow order."""
-        import importlib.util
-        import sys
         from math import gcd
 
-        from sla_sea.loader import load_sla_text
-        from sla_sea.model import Processor, Sea
-
-        path = ROOT / "benchmarks" / "generate.py"
-        spec = importlib.util.spec_from_file_location("generate", path)
-        assert spec is not None
-        assert spec.loader is not None
-        gen = importlib.util.module_from_spec(spec)
-        sys.modules.setdefault("generate", gen)
-        spec.loader.exec_module(gen)
-        model, _ = gen.generate(100, 8, 1, latency_constraints=5, coincidence_constraints=5)
-        sla = load_sla_text(model, "model.yaml")
+        sla = _generated(100)
         assert len(sla.constraints) == 10
         ts = 0
         for m in sla.models:
@@ -310,3 +409,22 @@ class TestGeneratedSystems:
         # Models are numbered layer by layer, so declaration order is dataflow order.
         one = Sea("one", (Processor("lp0", sla.model_names, ts, timestep_given=True),))
         assert check(sla, one).ok
+
+
+def _generated(n: int) -> Sla:
+    """The benchmark generator's system of ``n`` models (seed 1), as the benchmark builds it."""
+    import importlib.util
+    import sys
+
+    from sla_sea.loader import load_sla_text
+
+    path = ROOT / "benchmarks" / "generate.py"
+    spec = importlib.util.spec_from_file_location("generate", path)
+    assert spec is not None
+    assert spec.loader is not None
+    gen = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("generate", gen)
+    spec.loader.exec_module(gen)
+    k = max(2, n // 20)
+    model, _ = gen.generate(n, 8, 1, latency_constraints=k, coincidence_constraints=k)
+    return load_sla_text(model, "model.yaml")

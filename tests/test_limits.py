@@ -126,10 +126,13 @@ class TestDocumentSize:
                 fh.write(chunk)
         assert big.stat().st_size >= 200 * 1024 * 1024
         script = (
-            "import resource, sys\n"
+            # VmHWM, not ru_maxrss: Linux carries ru_maxrss over from the
+            # forking parent (pytest, hundreds of MiB by then) across exec.
+            "import sys\n"
             "from sla_sea.cli import main\n"
             "code = main(['check', sys.argv[1], sys.argv[2], '--format', 'json'])\n"
-            "peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+            "status = open('/proc/self/status').read().split('VmHWM:')[1]\n"
+            "peak = int(status.split()[0])\n"
             "sys.stderr.write(f'{code} {peak}\\n')\n"
         )
         proc = subprocess.run(

@@ -14,12 +14,13 @@ import gc
 import math
 import os
 import re
+import stat
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 from types import MappingProxyType
-from typing import Final
+from typing import BinaryIO, Final
 
 from sla_sea.diagnostics import Diagnostic, Label, LoadError
 from sla_sea.model import (
@@ -197,6 +198,19 @@ class _Reporter:
 # ---------------------------------------------------------------------------
 
 
+def read_bounded(stream: BinaryIO, max_bytes: int) -> bytes | None:
+    """The stream's bytes, or None when it holds more than ``max_bytes``.
+
+    A regular file's size is known before reading, so an oversized file costs
+    no memory at all; pipes and devices (``/dev/zero``) are read up to the bound.
+    """
+    info = os.fstat(stream.fileno())
+    if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
+        return None
+    data = stream.read(max_bytes + 1)
+    return None if len(data) > max_bytes else data
+
+
 def _read_file(path: str | os.PathLike[str], limits: LoadLimits) -> tuple[str, str]:
     """The file's name as given and its text; ``LoadError`` (E100, E107) if unreadable."""
     file = os.fspath(path)
@@ -209,7 +223,7 @@ def _read_file(path: str | os.PathLike[str], limits: LoadLimits) -> tuple[str, s
 
     try:
         with FsPath(file).open("rb") as stream:
-            data = stream.read(limits.max_bytes + 1)
+            data = read_bounded(stream, limits.max_bytes)
     except FileNotFoundError:
         raise fail("E100", f"cannot read `{file}`: no such file", "check the path") from None
     except IsADirectoryError:
@@ -225,7 +239,7 @@ def _read_file(path: str | os.PathLike[str], limits: LoadLimits) -> tuple[str, s
     except OSError as error:
         reason = (error.strerror or str(error)).lower()
         raise fail("E100", f"cannot read `{file}`: {reason}") from None
-    if len(data) > limits.max_bytes:
+    if data is None:
         raise fail(*_too_large(file, limits.max_bytes))
     try:
         text = data.decode("utf-8")

@@ -53,7 +53,7 @@ def small_slas(draw: st.DrawFn) -> Sla:
         st.lists(
             st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)).filter(lambda e: e[0] != e[1]),
             min_size=2,
-            max_size=5,
+            max_size=6,
             unique=True,
         )
     )
@@ -90,7 +90,7 @@ def small_slas(draw: st.DrawFn) -> Sla:
             constraints.append(CoincidenceConstraint("coinc", df.consumer, paths=paths))
             break
     # A group of three paths (one- and two-hop, possibly sharing hops): pairwise-encoded.
-    if draw(st.booleans()):
+    if draw(st.integers(0, 3)):
         for c in sorted({d.consumer for d in dfs}):
             cands = [Path((d,)) for d in dfs if d.consumer == c] + [
                 Path((a, b))
@@ -156,7 +156,7 @@ class TestAllocatorAgainstBruteForce:
     @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
     @given(small_slas(), st.sampled_from(("traffic", "balance")))
     def test_pairwise_encoding_matches_brute_force(self, sla: Sla, objective: str) -> None:
-        """With every group encoded through its pairs of paths, no cut is needed and answers agree."""
+        """With every group encoded by pairs of paths, answers agree and need no cut."""
         with mock.patch.object(problem_module, "PAIRWISE_PATHS", 1):
             result = _agrees_with_brute_force(sla, objective)
         if result.status == "optimal":

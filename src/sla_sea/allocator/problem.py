@@ -10,7 +10,10 @@ hop's behaviour depends only on its delay ``d``, which is 0 (same processor,
 producer earlier) or the timestep of the producer's processor (otherwise). So
 for each constraint the checker's instance-by-instance semantics can be
 evaluated for every combination of its hops' delays, and the forbidden
-combinations become no-good rows over delay indicator variables.
+combinations become no-good rows over delay indicator variables. Coincidence
+groups with many paths are encoded through their pairs of paths instead: each
+path's latency profile is fixed by its own hops' delays, and a pair holds iff
+the two profiles are within the tolerance (``encode_pairwise``).
 """
 
 from __future__ import annotations
@@ -86,21 +89,17 @@ def delay_domain(sla: Sla, df: Dataflow, candidates: Sequence[int]) -> tuple[int
 
 
 def _rule(sla: Sla, df: Dataflow, delay: int) -> ReadRule:
-    return _rule_of(df, delay, *_timing(sla, df))
-
-
-def _timing(sla: Sla, df: Dataflow) -> tuple[int, int, int, int]:
     prod = sla.model(df.producer)
     cons = sla.model(df.consumer)
-    return prod.period, prod.offset, cons.period, cons.offset
+    return _rule_of(df, delay, (prod.period, prod.offset, cons.period, cons.offset))
 
 
 @cache
-def _rule_of(df: Dataflow, delay: int, tp: int, op: int, tc: int, oc: int) -> ReadRule:
-    # Cached per hop and delay: every path through the hop shares the object.
-    # The placement label does not enter the arithmetic; only the delay does.
+def _rule_of(df: Dataflow, delay: int, timing: tuple[int, int, int, int]) -> ReadRule:
+    # Cached per hop, delay and timing: every path and combination through the
+    # hop shares it. The placement label does not enter the arithmetic.
     where = Placement.BEFORE if delay == 0 else Placement.REMOTE
-    return ReadRule(df, where, delay, tp, op, tc, oc)
+    return ReadRule(df, where, delay, *timing)
 
 
 @dataclass(frozen=True, slots=True)
@@ -238,6 +237,21 @@ class PairwiseEncoding:
     #: only where that is not every profile of ``j``.
     support: tuple[tuple[int, int, int, tuple[int, ...]], ...]
 
+    def profile_index(self, i: int, delays: Mapping[Dataflow, int]) -> int:
+        """The profile path ``i`` has when its hops have ``delays`` (as the MILP forces it)."""
+        for partial, q in self.paths[i].implications:
+            if all(delays[h] == d for h, d in partial):
+                return q
+        raise ValueError(f"delays outside the domains of path {i}")
+
+    def violated_pair(self, delays: Mapping[Dataflow, int]) -> tuple[int, int] | None:
+        """A pair of paths the MILP rows forbid under ``delays``, or None if they allow them."""
+        q = [self.profile_index(i, delays) for i in range(len(self.paths))]
+        for i, qi, j, ok in self.support:
+            if q[i] == qi and q[j] not in ok:
+                return i, j
+        return None
+
 
 @dataclass(frozen=True, slots=True)
 class ConstraintEncoding:
@@ -256,7 +270,9 @@ class ConstraintEncoding:
 
 
 def _implications(
-    hops: Sequence[Dataflow], domains: Sequence[tuple[int, ...]], profile_of: Mapping[tuple[int, ...], int]
+    hops: Sequence[Dataflow],
+    domains: Sequence[tuple[int, ...]],
+    profile_of: Mapping[tuple[int, ...], int],
 ) -> tuple[tuple[NoGood, int], ...]:
     """Shortest prefixes (in the better of two hop orders) that fix the profile."""
 
@@ -321,7 +337,8 @@ def _compatible(
     a: Sequence[Profile], b: Sequence[Profile], tolerance: int
 ) -> list[tuple[int, ...]]:
     """For each profile of ``a``, the indices of the profiles of ``b`` within ``tolerance``."""
-    import numpy as np
+    # numpy comes with the allocator's solver extra, not with the checker.
+    import numpy as np  # noqa: PLC0415
 
     na, nb = len(a[0]), len(b[0])
     span = lcm(na, nb)

@@ -43,6 +43,13 @@ def verify(problem: AllocationProblem, sea: Sea) -> Verdict:
         if res is None or res.ok:
             continue
         hops = constraint_hops(enc.paths)
+        if enc.pairwise is not None:
+            # Only the pair that fails needs cutting (the rows should have
+            # excluded it already: this is the safety net).
+            delays = {h: read_rule(sla, sea, h).delay for h in hops}
+            pair = enc.pairwise.violated_pair(delays)
+            if pair is not None:
+                hops = constraint_hops(tuple(enc.pairwise.paths[i].path for i in pair))
         cuts.append((enc.constraint.name, tuple((h, read_rule(sla, sea, h).delay) for h in hops)))
     checked = {r.constraint.name for r in report.constraints}
     errors = tuple(d.message for d in report.diagnostics if d.code == "E304") + tuple(

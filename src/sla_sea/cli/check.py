@@ -14,7 +14,7 @@ from sla_sea.checker import CheckOptions, check
 from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.diagnostics import LoadError
 from sla_sea.latency import DEFAULT_MAX_INSTANCES
-from sla_sea.loader import LoadLimits, load_sea, load_sla
+from sla_sea.loader import LoadLimits, load_sea, load_sla, read_bounded
 from sla_sea.render.json import render_json
 from sla_sea.render.outcome import Outcome
 from sla_sea.render.text import Style, render_diagnostics, render_text, summary_line
@@ -85,10 +85,8 @@ def _read(path: str, max_bytes: int) -> str | None:
     # slurped whole just to quote snippets from it.
     try:
         with FsPath(path).open("rb") as stream:
-            data = stream.read(max_bytes + 1)
-        if len(data) > max_bytes:
-            return None
-        return data.decode("utf-8-sig")
+            data = read_bounded(stream, max_bytes)
+        return None if data is None else data.decode("utf-8-sig")
     except (OSError, UnicodeDecodeError):
         return None
 
