@@ -1681,7 +1681,7 @@ class _SlaLoader(_Reader):
                 seq.span,
                 "too few paths",
                 help="list two or more paths ending at"
-                f" `{consumer}`, e.g. `paths: [A -> {consumer}, B -> {consumer}]`",
+                f" `{consumer}`, e.g. `paths: [X -> {consumer}, Y -> {consumer}]`",
             )
             return None
         found: list[Path] = []
