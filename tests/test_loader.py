@@ -1150,8 +1150,10 @@ class TestCodes:
 
     def test_loader_codes_are_registered(self) -> None:
         """Every code the loader emits is in the registry."""
-        source = (ROOT / "src" / "sla_sea" / "loader.py").read_text()
-        source += (ROOT / "src" / "sla_sea" / "yamlnodes.py").read_text()
+        package = ROOT / "src" / "sla_sea"
+        files = [package / "loader.py", *sorted((package / "loading").glob("*.py"))]
+        source = "".join(f.read_text() for f in files)
+        source += (package / "yamlnodes.py").read_text()
         used = set(re.findall(r'"([EW]\d{3})"', source))
         assert used
         assert used <= set(CODES)

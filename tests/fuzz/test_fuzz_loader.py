@@ -83,7 +83,7 @@ class TestFuzzRegressions:
         """A 400-digit ``cost`` is out of range (E106), not an ``OverflowError``.
 
         Found by the fuzzer (``huge_number``): ``math.isfinite`` on a huge
-        int overflowed (fixed in ``loader._Reader.number``).
+        int overflowed (fixed in ``loading.fields.Reader.number``).
         """
         big = "9" * 400
         text = f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: 10, cost: {big}}}}}\n"
@@ -136,7 +136,7 @@ class TestHugeFigures:
         """A 4,300-digit period is E106 (at most 2**63 - 1 ticks), not an unprintable report.
 
         Before the fix it loaded, and rendering the report raised ``ValueError``
-        (Python's 4300-digit int->str limit); fixed in ``loader._Reader.integer``.
+        (Python's 4300-digit int->str limit); fixed in ``loading.fields.Reader.integer``.
         """
         text = f"sla: x\ntime_unit: ms\nmodels: {{A: {{period: {'9' * 4300}}}}}\n"
         with pytest.raises(LoadError) as exc:

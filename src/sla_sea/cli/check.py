@@ -22,6 +22,19 @@ from sla_sea.render.text import Style, render_diagnostics, render_text, summary_
 FORMATS = ("auto", "text", "json", "junit", "sarif", "github")
 
 
+def limit(text: str) -> int:
+    """An argparse type for a limit: a whole number >= 0 (0 refuses every such analysis)."""
+    try:
+        value = int(text)
+    except ValueError:
+        msg = f"expected a whole number, got {text!r}"
+        raise argparse.ArgumentTypeError(msg) from None
+    if value < 0:
+        msg = f"expected a number >= 0, got {value}"
+        raise argparse.ArgumentTypeError(msg)
+    return value
+
+
 def add_parser(sub: Any) -> None:
     p: argparse.ArgumentParser = sub.add_parser(
         "check",
@@ -46,13 +59,13 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--no-color", action="store_true", help="never colour the text output")
     p.add_argument(
         "--max-instances",
-        type=int,
+        type=limit,
         default=DEFAULT_MAX_INSTANCES,
         help=f"refuse analyses that enumerate more instances (default {DEFAULT_MAX_INSTANCES})",
     )
     p.add_argument(
         "--max-paths",
-        type=int,
+        type=limit,
         default=DEFAULT_MAX_PATHS,
         help=(
             "cap on the simple path pieces enumerated inside one cycle of a `from:` group "
@@ -62,19 +75,19 @@ def add_parser(sub: Any) -> None:
     defaults = LoadLimits()
     p.add_argument(
         "--max-bytes",
-        type=int,
+        type=limit,
         default=defaults.max_bytes,
         help=f"refuse input files larger than this, before parsing (default {defaults.max_bytes})",
     )
     p.add_argument(
         "--max-nodes",
-        type=int,
+        type=limit,
         default=defaults.max_nodes,
         help=f"refuse files with more YAML nodes, aliases expanded (default {defaults.max_nodes})",
     )
     p.add_argument(
         "--max-depth",
-        type=int,
+        type=limit,
         default=defaults.max_depth,
         help=f"refuse files nested deeper than this (default {defaults.max_depth})",
     )

@@ -1,0 +1,7 @@
+"""The loader's internals, one job per module, behind the façade :mod:`sla_sea.loader`.
+
+Reading a file (``files``), reporting its problems (``reporter``), typed field
+access (``fields``), dataflow and path strings (``paths``), and the two file
+formats (``sla_file``, ``sea_file``). Import the public API from
+:mod:`sla_sea.loader`; these modules may change.
+"""
