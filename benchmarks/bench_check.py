@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import shutil
 import statistics
@@ -27,8 +28,16 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 def bench_rrosace(runs: int) -> list[dict[str, object]]:
     """Median wall time of ``sla-check model.yaml mapping.yaml`` per R-ROSACE mapping."""
     model = ROOT / "examples" / "rrosace" / "model.yaml"
-    exe = shutil.which("sla-check")
+    # The console script next to this interpreter is what a user of this
+    # environment runs; a version manager's shim on PATH (pyenv's is a bash
+    # script that re-resolves the interpreter) would add its own ~100 ms.
+    beside = Path(sys.executable).parent / "sla-check"
+    exe = str(beside) if beside.exists() else shutil.which("sla-check")
     cmd = [exe] if exe else [sys.executable, "-m", "sla_sea", "check"]
+    print(
+        f"  command: {cmd[0]}; bytecode cache: "
+        f"{'off (PYTHONDONTWRITEBYTECODE)' if os.environ.get('PYTHONDONTWRITEBYTECODE') else 'on'}"
+    )
     out: list[dict[str, object]] = []
     for mapping in sorted((ROOT / "examples" / "rrosace" / "mappings").glob("*.yaml")):
         times = []
