@@ -12,7 +12,7 @@ from typing import Any
 
 from sla_sea.checker import CheckOptions, check
 from sla_sea.coincidence import DEFAULT_MAX_PATHS
-from sla_sea.diagnostics import LoadError
+from sla_sea.diagnostics import Diagnostic, LoadError
 from sla_sea.latency import DEFAULT_MAX_INSTANCES
 from sla_sea.loader import LoadLimits, load_sea, load_sla, read_bounded
 from sla_sea.render.json import render_json
@@ -183,11 +183,15 @@ def render_text_outcomes(
 ) -> str:
     parts: list[str] = []
     several = len(outcomes) > 1
+    shown: set[tuple[Diagnostic, ...]] = set()
     for o in outcomes:
         if quiet:
             continue
         if o.report is None:
-            parts.append(render_diagnostics(o.errors, sources, style) + "\n")
+            # A broken model fails every mapping with the same errors: say them once.
+            if o.errors not in shown:
+                shown.add(o.errors)
+                parts.append(render_diagnostics(o.errors, sources, style) + "\n")
         else:
             parts.append(render_text(o.report, sources, style=style, tables=not several))
     if several or quiet or any(o.report is None for o in outcomes):
@@ -200,8 +204,12 @@ def summaries(outcomes: list[Outcome], style: Style) -> str:
     for o in outcomes:
         if o.report is None:
             n = len(o.errors)
+            # Name the file(s) at fault: a broken model fails every mapping.
+            files = sorted({d.span.file for d in o.errors if d.span} or {o.mapping_file})
+            where = ", ".join(files)
             lines.append(
                 f"{style.error('ERROR')}: {o.mapping_file}: {n} input error{'s' * (n != 1)}"
+                + (f" in {where}" if files != [o.mapping_file] else "")
             )
         else:
             lines.append(f"{o.mapping_file}: {summary_line(o.report, style)}")
