@@ -165,6 +165,7 @@ class TestMultiHopPath:
         (res,) = report.constraints
         assert not res.ok
         assert (res.violations, res.instances) == (1, 4)
+        assert res.violating == ((55, 45),)  # type: ignore[union-attr]
         assert report.diagnostics[0].code == "E301"
         assert "45 > 40" in report.diagnostics[0].message
 
@@ -258,6 +259,7 @@ class TestComMonPair:
         assert not report.ok
         (res,) = report.constraints
         assert (res.violations, res.instances, res.max_spread) == (1, 1, 20)  # type: ignore[union-attr]
+        assert res.violating == ((40, 20),)  # type: ignore[union-attr]
         first = res.first  # type: ignore[union-attr]
         assert first is not None
         assert first.consumer.time == res.steady_from == 40  # type: ignore[union-attr]

@@ -65,6 +65,7 @@ def check_latency(
         violations=scan.violations * scale,
         instances=scan.latency.instances * scale,
         first=scan.first_violation,
+        violating=scan.violating,
     )
 
 
@@ -236,6 +237,7 @@ def _explain_latency(sla: Sla, sea: Sea, r: LatencyResult) -> Diagnostic:
         f"hop delays: {', '.join(str(d) for d in worst.delays)}",
         f"{r.violations} of {r.instances} steady-state instances violate it "
         f"(per hyperperiod; steady from t={lat.steady_from})",
+        _instances_note(r.violating, lat.window, "latency"),
     ]
     return Diagnostic(
         code=code,
@@ -260,6 +262,17 @@ def _latency_hint(sla: Sla, sea: Sea, trace: Trace, too_long: bool) -> str | Non
                 f"`{sea.processor_of(hop.producer).name}`"
             )
     return None
+
+
+def _instances_note(violating: tuple[tuple[int, int], ...], window: int, what: str) -> str:
+    shown = ", ".join(f"t={t} ({what} {v})" for t, v in violating[:_NOTE_INSTANCES])
+    more = len(violating) - _NOTE_INSTANCES
+    tail = f", and {more} more" if more > 0 else ""
+    return f"violating instances, repeating every {window}: {shown}{tail}"
+
+
+#: Violating instances named one by one in a text note (JSON lists up to 1000).
+_NOTE_INSTANCES = 8
 
 
 def _hop_fix(sea: Sea, hop: Dataflow) -> str | None:
@@ -305,6 +318,7 @@ def _explain_coincidence(sla: Sla, sea: Sea, r: CoincidenceResult) -> Diagnostic
         f"{r.violations} of {r.instances} steady-state instances of `{c.consumer}` violate it "
         f"(per hyperperiod; steady from t={r.steady_from})"
     )
+    notes.append(_instances_note(r.violating, r.window, "spread"))
     hops: tuple[Dataflow, ...] = tuple(h for tr in first.traces for h in tr.path.hops)
     tol = f" (tolerance {c.tolerance})"
     return Diagnostic(

@@ -40,6 +40,9 @@ from sla_sea.latency import (
 from sla_sea.model import CoincidenceConstraint, Dataflow, Path, Sea, Sla
 from sla_sea.timing import Placement, ReadRule, placement, read_rule
 
+#: How many violating instances a result lists one by one.
+MAX_LISTED = 1000
+
 #: Default cap on the simple segments inside one cycle of a ``from:`` group
 #: (the paths themselves are never enumerated).
 DEFAULT_MAX_PATHS = 100_000
@@ -83,6 +86,10 @@ class CoincidenceResult:
     first: CoincidenceViolation | None
     #: How many paths the group has (``from:`` groups: counted, not enumerated).
     path_count: int = 0
+    #: ``(instant, spread)`` of the violating instances of the window (at most
+    #: :data:`MAX_LISTED`); the pattern repeats every ``window`` ticks.
+    violating: tuple[tuple[int, int], ...] = ()
+    window: int = 0
 
 
 def group_paths(
@@ -189,6 +196,7 @@ def check_coincidence(
     violations = 0
     max_spread = 0
     first: CoincidenceViolation | None = None
+    listed: list[tuple[int, int]] = []
     t = steady
     for _ in range(count):
         origins = [tr.origin(t) for tr in tracers]
@@ -198,6 +206,8 @@ def check_coincidence(
         max_spread = max(max_spread, spread)
         if spread > constraint.tolerance:
             violations += 1
+            if len(listed) < MAX_LISTED:
+                listed.append((t, spread))
             if first is None:
                 first = _violation(sea, tracers, origins, t, spread)
         t += consumer.period
@@ -211,6 +221,8 @@ def check_coincidence(
         max_spread=max_spread,
         first=first,
         path_count=len(paths),
+        violating=tuple(listed),
+        window=window,
     )
 
 
@@ -472,6 +484,7 @@ def _check_from(
     violations = 0
     max_spread = 0
     first: CoincidenceViolation | None = None
+    listed: list[tuple[int, int]] = []
     t = steady
     for _ in range(count):
         origins = prop.origins(t)
@@ -479,6 +492,8 @@ def _check_from(
         max_spread = max(max_spread, spread)
         if spread > constraint.tolerance:
             violations += 1
+            if len(listed) < MAX_LISTED:
+                listed.append((t, spread))
             if first is None:
                 first = _from_violation(sea, prop, t, origins, spread)
         t += consumer.period
@@ -496,6 +511,8 @@ def _check_from(
         max_spread=max_spread,
         first=first,
         path_count=dag.count,
+        violating=tuple(listed),
+        window=window,
     )
 
 

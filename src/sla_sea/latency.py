@@ -23,6 +23,9 @@ from sla_sea.timing import (
     read_rule,
 )
 
+#: How many violating instances a result lists one by one.
+MAX_LISTED = 1000
+
 #: Default cap on consumer instances one analysis may enumerate.
 DEFAULT_MAX_INSTANCES = 2_000_000
 
@@ -194,6 +197,8 @@ class PathScan:
     latency: PathLatency
     violations: int
     first_violation: Trace | None
+    #: ``(instant, latency)`` of the violating instances (at most ``MAX_LISTED``).
+    violating: tuple[tuple[int, int], ...] = ()
 
 
 def scan_path(
@@ -221,6 +226,7 @@ def scan_path(
     best_max: tuple[int, int] | None = None
     violations = 0
     first: int | None = None
+    listed: list[tuple[int, int]] = []
     for t in tracer.instants(tracer.steady_from, count):
         o = tracer.origin(t)
         assert o is not None  # steady state: every hop reads a produced value
@@ -231,6 +237,8 @@ def scan_path(
             best_max = (lat, t)
         if (lo is not None and lat < lo) or (hi is not None and lat > hi):
             violations += 1
+            if len(listed) < MAX_LISTED:
+                listed.append((t, lat))
             if first is None:
                 first = t
     assert best_min is not None
@@ -249,7 +257,9 @@ def scan_path(
         instances=count,
         window=tracer.window,
     )
-    return PathScan(latency, violations, None if first is None else tracer.trace(first))
+    return PathScan(
+        latency, violations, None if first is None else tracer.trace(first), tuple(listed)
+    )
 
 
 def path_latency(

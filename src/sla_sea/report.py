@@ -32,6 +32,8 @@ class LatencyResult:
     violations: int
     instances: int
     first: Trace | None
+    #: ``(instant, latency)`` of the violating instances of one window (at most 1000).
+    violating: tuple[tuple[int, int], ...] = ()
 
 
 ConstraintResult = LatencyResult | CoincidenceResult
@@ -100,6 +102,8 @@ def constraint_to_dict(r: ConstraintResult) -> dict[str, Any]:
             witness_min=_trace_dict(r.latency.witness_min),
             witness_max=_trace_dict(r.latency.witness_max),
             first_violation=_trace_dict(r.first),
+            window=r.latency.window,
+            violating_instances=[{"time": t, "latency": v} for t, v in r.violating],
         )
     else:
         out.update(
@@ -109,6 +113,8 @@ def constraint_to_dict(r: ConstraintResult) -> dict[str, Any]:
             tolerance=r.constraint.tolerance,
             max_spread=r.max_spread,
             steady_from=r.steady_from,
+            window=r.window,
+            violating_instances=[{"time": t, "spread": v} for t, v in r.violating],
         )
         if r.first is not None:
             f = r.first
