@@ -142,3 +142,18 @@ class TestPlotCommand:
         )
         err = capsys.readouterr().err
         assert (code, "--> --path:1:" in err) == (2, True)
+
+
+class TestInvolvedOnly:
+    """`involved_only` keeps the lanes that the drawn arrows touch, and nothing else."""
+
+    def test_distributed_mon_lanes(self) -> None:
+        """One LP per model: MON1's Vz violation touches vz_filter, fcc1_com, fcc1_mon only."""
+        sla = sla_sea.load_sla(RROSACE / "model.yaml")
+        sea = sla_sea.load_sea(RROSACE / "mappings" / "distributed.yaml", sla)
+        timeline = sla_sea.check(sla, sea).timeline
+        fig = plot_timeline(timeline, constraints=["fcc1-mon-vz-coincident"], involved_only=True)
+        labels = [t.get_text().split("\n")[0] for t in fig.axes[0].get_yticklabels()]
+        assert labels == ["lp_vz_filter", "lp_fcc1_com", "lp_fcc1_mon"]
+        full = plot_timeline(timeline, constraints=["fcc1-mon-vz-coincident"])
+        assert len(full.axes[0].get_yticklabels()) == len(sea.processors)

@@ -175,10 +175,11 @@ def _window(
 
 
 def _layout(
-    timeline: Timeline, start: int, stop: int
+    timeline: Timeline, start: int, stop: int, processors: Sequence[str] | None = None
 ) -> tuple[_Layout, dict[tuple[str, int], int]]:
     base = _base(timeline)
-    steps = list(timeline.steps(start, stop))
+    shown = [p.name for p in timeline.sea.processors if processors is None or p.name in processors]
+    steps = [s for s in timeline.steps(start, stop) if s.processor in shown]
     if not steps:
         msg = f"no processor steps in [{start}, {stop})"
         raise PlotError(msg)
@@ -191,7 +192,7 @@ def _layout(
     for t in times:
         x0[t] = x
         x += width[t] + COLUMN_GAP
-    lanes = {p.name: float(-i) for i, p in enumerate(timeline.sea.processors)}
+    lanes = {name: float(-i) for i, name in enumerate(shown)}
     boxes: dict[Instance, tuple[float, float]] = {}
     for s in steps:
         for j in s.jobs:
@@ -209,6 +210,7 @@ def plot_timeline(
     paths: Sequence[Path] = (),
     constraints: Sequence[str] | None = None,
     title: str | None = None,
+    involved_only: bool = False,
 ) -> Figure:
     """Draw ``timeline`` between logical times ``start`` and ``stop``.
 
@@ -219,7 +221,9 @@ def plot_timeline(
     With neither (``constraints=None``), the first violated coincidence
     constraint of each consumer is drawn. Without ``start``/``stop`` the
     window covers the drawn instances (or the first hyperperiod, at most
-    ``MAX_COLUMNS`` step instants).
+    ``MAX_COLUMNS`` step instants). With ``involved_only``, only the lanes of
+    processors that a drawn arrow touches are shown (one model per processor
+    otherwise makes a tall, thin picture).
 
     Raises:
         PlotError: an unknown constraint name, or a window without any step.
@@ -269,7 +273,14 @@ def plot_timeline(
         _path_highlight(timeline, p, next(colors), start=start, stop=stop, label=label)
         for p, label in lazy_paths
     ]
-    layout, step_ts = _layout(timeline, start, stop)
+    involved: list[str] | None = None
+    if involved_only:
+        touched = {i.model for h in highlights for e in h.edges for i in e}
+        touched.update(i.model for i in focus)
+        involved = [p.name for p in timeline.sea.processors if any(m in touched for m in p.order)]
+        if not involved:
+            involved = None  # nothing drawn: keep every lane rather than none
+    layout, step_ts = _layout(timeline, start, stop, involved)
 
     longest = max(len(m.name) for m in timeline.sla.models)
     box_h_in = max(0.6, CHAR_IN * longest + 0.2)
@@ -313,9 +324,10 @@ def plot_timeline(
     ]
     if not focus:
         handles.pop()
+    lane_procs = [p for p in timeline.sea.processors if p.name in layout.lanes]
     ax.set_yticks(
-        [layout.lanes[p.name] for p in timeline.sea.processors],
-        [f"{p.name}\nts={p.timestep}" for p in timeline.sea.processors],
+        [layout.lanes[p.name] for p in lane_procs],
+        [f"{p.name}\nts={p.timestep}" for p in lane_procs],
     )
     ax.set_xticks([layout.x0[t] for t in layout.times], [str(t) for t in layout.times])
     ax.tick_params(axis="x", labelsize=8, rotation=90 if len(layout.times) > 30 else 0)
@@ -383,6 +395,8 @@ def _draw_boxes(
 
     job: Job
     for job in timeline.jobs(start, stop):
+        if job.instance not in layout.boxes:
+            continue  # its processor's lane is not drawn (`involved_only`)
         x, y = layout.boxes[job.instance]
         hot = job.instance in focus
         ax.add_patch(

@@ -50,6 +50,11 @@ def add_parser(sub: Any) -> None:
         help="draw this constraint (repeatable); default: the violated coincidences",
     )
     p.add_argument("--title", help="title above the picture")
+    p.add_argument(
+        "--involved-only",
+        action="store_true",
+        help="draw only the processors that the drawn paths touch (compact for many LPs)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -97,6 +102,7 @@ def run(args: argparse.Namespace) -> int:
             paths=paths,
             constraints=args.constraint,
             title=args.title,
+            involved_only=args.involved_only,
         )
     except PlotError as exc:
         sys.stderr.write(f"error: {exc}\n")
