@@ -205,7 +205,6 @@ class TestScenario1:
         # After 20 s, Vz has settled within the +-5 % band: every requirement holds.
         assert code == 0
 
-
     def test_trace_defaults_to_every_output(
         self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
     ) -> None:
