@@ -43,8 +43,11 @@ def _available(name: str) -> bool:
     return True
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """``sla <command> ...``; returns the exit code."""
+def main(argv: Sequence[str] | None = None, *, check_prog: str | None = None) -> int:
+    """``sla <command> ...``; returns the exit code.
+
+    ``check_prog`` names the check command in its usage and errors (``sla-check``).
+    """
     args_list = list(sys.argv[1:] if argv is None else argv)
     parser = argparse.ArgumentParser(
         prog="sla",
@@ -62,7 +65,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             continue
         if not _available(name):
             continue
-        import_module(module_name).add_parser(sub)
+        module = import_module(module_name)
+        if name == "check" and check_prog:
+            module.add_parser(sub, prog=check_prog)
+        else:
+            module.add_parser(sub)
     args = parser.parse_args(args_list)
     module = import_module(COMMANDS[args.command])
     code: int = module.run(args)
@@ -72,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def check_main(argv: Sequence[str] | None = None) -> int:
     """``sla-check MODEL MAPPING...``: the same as ``sla check``."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    return main(["check", *args_list])
+    return main(["check", *args_list], check_prog="sla-check")
 
 
 def _run_entry(func: Callable[[], int]) -> NoReturn:

@@ -35,9 +35,11 @@ def limit(text: str) -> int:
     return value
 
 
-def add_parser(sub: Any) -> None:
+def add_parser(sub: Any, *, prog: str | None = None) -> None:
+    extra = {"prog": prog} if prog else {}
     p: argparse.ArgumentParser = sub.add_parser(
         "check",
+        **extra,
         help="check an SLA's constraints under one or more SEA mappings",
         description=(
             "Check every latency and coincidence constraint of MODEL under each MAPPING. "
