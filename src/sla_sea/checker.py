@@ -211,10 +211,6 @@ def describe_hop(sla: Sla, sea: Sea, hop: Dataflow, where: Placement | None = No
     )
 
 
-def _trace_note(trace: Trace) -> str:
-    return str(trace)
-
-
 def _explain_latency(sla: Sla, sea: Sea, r: LatencyResult) -> Diagnostic:
     c = r.constraint
     lat = r.latency
@@ -233,7 +229,7 @@ def _explain_latency(sla: Sla, sea: Sea, r: LatencyResult) -> Diagnostic:
     hop_hint = _latency_hint(sla, sea, worst, code == "E301")
     notes = [
         f"constraint `{c.name}`",
-        f"worst case at t={worst.consumer.time}: {_trace_note(worst)}",
+        f"worst case at t={worst.consumer.time}: {worst}",
         f"hop delays: {', '.join(str(d) for d in worst.delays)}",
         f"{r.violations} of {r.instances} steady-state instances violate it "
         f"(per hyperperiod; steady from t={lat.steady_from})",

@@ -173,20 +173,17 @@ def simulate(
                     if reads is not None:
                         reads.append(ObservedRead(job.name, inp.port, t, src))
                 outputs = job.impl.step(t, values)
+                # Every declared output (publishes has one entry per port, with
+                # the remote channels it feeds); undeclared ones are never read.
                 for port, chans in job.publishes.items():
                     v = outputs[port]
                     latest[(job.name, port)] = (v, t)
                     for q in chans:
                         q.append((t + ts, v, t))
-                for port, v in outputs.items():
-                    if port not in job.publishes:
-                        latest[(job.name, port)] = (v, t)
-        if t % sample == 0 and recorded:
+        if t % sample == 0:
             run.times.append(t)
             for key in recorded:
                 run.traces[".".join(key)].append(latest[key][0])
-        elif t % sample == 0:
-            run.times.append(t)
         if on_step is not None:
             on_step(t)
         t += base

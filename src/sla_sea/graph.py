@@ -13,19 +13,6 @@ from dataclasses import dataclass
 from sla_sea.model import Dataflow, Path, Sla
 
 
-def reaching(sla: Sla, target: str) -> set[str]:
-    """Models from which ``target`` can be reached (``target`` included)."""
-    seen = {target}
-    stack = [target]
-    while stack:
-        m = stack.pop()
-        for df in sla.inputs_of(m):
-            if df.producer not in seen:
-                seen.add(df.producer)
-                stack.append(df.producer)
-    return seen
-
-
 def reachable(sla: Sla, source: str) -> set[str]:
     """Models reachable from ``source`` (``source`` included)."""
     seen = {source}

@@ -25,7 +25,6 @@ import os
 
 from sla_sea.diagnostics import LoadError
 from sla_sea.loading.files import LoadLimits, bulk_allocation, parse, read_file
-from sla_sea.loading.files import read_bounded as read_bounded  # noqa: PLC0414 - re-export
 from sla_sea.loading.paths import Graph, PathReader
 from sla_sea.loading.reporter import Reporter
 from sla_sea.loading.sea_file import MINIMAL_SEA, SeaLoader
@@ -40,6 +39,7 @@ __all__ = [
     "load_sla",
     "load_sla_text",
     "parse_path",
+    "read_source",
 ]
 
 
@@ -71,6 +71,20 @@ def load_sea_text(
     if sea is None or report.diagnostics:
         raise LoadError(report.diagnostics)
     return sea
+
+
+def read_source(
+    path: str | os.PathLike[str], *, limits: LoadLimits = LoadLimits()
+) -> tuple[str, str]:
+    """The file's name as given and its text, read once within ``limits``.
+
+    Callers that also quote the text (the CLI's snippets) load it with
+    :func:`load_sla_text` / :func:`load_sea_text` instead of reading it twice.
+
+    Raises:
+        LoadError: the file is missing, unreadable, too large or not UTF-8 (E100, E107).
+    """
+    return read_file(path, limits)
 
 
 def load_sla(path: str | os.PathLike[str], *, limits: LoadLimits = LoadLimits()) -> Sla:

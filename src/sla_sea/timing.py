@@ -82,26 +82,6 @@ class ReadRule:
         g = gcd(self.consumer_period, self.producer_period)
         return self.latency_min + self.producer_period - g
 
-    def instance_with_latency(self, latency: int, not_before: int) -> int | None:
-        """The first consumer instant ``>= not_before`` whose read has this latency.
-
-        The latency at consumer instance ``o_n + j*T_n`` is
-        ``d + ((c + j*T_n) mod T_m)`` with ``c = o_n - d - o_m``; solving the
-        congruence for ``j`` gives the witness without enumerating instances.
-        """
-        r = latency - self.delay
-        tn, tm = self.consumer_period, self.producer_period
-        c = self.consumer_offset - self.delay - self.producer_offset
-        g = gcd(tn, tm)
-        if not 0 <= r < tm or (r - c) % g:
-            return None
-        mod = tm // g
-        j = ((r - c) // g * pow(tn // g, -1, mod)) % mod if mod > 1 else 0
-        first = first_instance_at_or_after(self.consumer_offset, tn, not_before)
-        j_first = (first - self.consumer_offset) // tn
-        j += ((j_first - j + mod - 1) // mod) * mod if j < j_first else 0
-        return self.consumer_offset + j * tn
-
 
 def first_instance_at_or_after(offset: int, period: int, t: int) -> int:
     """The first ``offset + k*period`` (k >= 0) that is ``>= t``."""

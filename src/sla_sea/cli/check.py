@@ -7,14 +7,13 @@ import os
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from pathlib import Path as FsPath
 from typing import Any
 
 from sla_sea.checker import CheckOptions, check
 from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.diagnostics import Diagnostic, LoadError
 from sla_sea.latency import DEFAULT_MAX_INSTANCES
-from sla_sea.loader import LoadLimits, load_sea, load_sla, read_bounded
+from sla_sea.loader import LoadLimits, load_sea_text, load_sla_text, read_source
 from sla_sea.render.json import render_json
 from sla_sea.render.outcome import Outcome
 from sla_sea.render.text import Style, render_diagnostics, render_text, summary_line
@@ -95,35 +94,32 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
     )
 
 
-def _read(path: str, max_bytes: int) -> str | None:
-    # Bounded like the loader's read: a huge file or /dev/zero must not be
-    # slurped whole just to quote snippets from it.
-    try:
-        with FsPath(path).open("rb") as stream:
-            data = read_bounded(stream, max_bytes)
-        return None if data is None else data.decode("utf-8-sig")
-    except (OSError, UnicodeDecodeError):
-        return None
-
-
 def run_check(
     model: str, mappings: list[str], options: CheckOptions, limits: LoadLimits | None = None
 ) -> tuple[list[Outcome], dict[str, str]]:
-    """Load and check; every input problem becomes an outcome, never an exception."""
+    """Load and check; every input problem becomes an outcome, never an exception.
+
+    Each file is read once: the text that is parsed is the text quoted in snippets.
+    """
     limits = limits or LoadLimits()
     sources: dict[str, str] = {}
-    for f in (model, *mappings):
-        text = _read(f, limits.max_bytes)
-        if text is not None:
-            sources[f] = text
+
+    def read(path: str) -> tuple[str, str]:
+        file, text = read_source(path, limits=limits)
+        # Positions are counted after the parser drops a UTF-8 BOM: quote the same text.
+        sources[file] = text.removeprefix("\ufeff")
+        return file, text
+
     try:
-        sla = load_sla(model, limits=limits)
+        file, text = read(model)
+        sla = load_sla_text(text, file, limits=limits)
     except LoadError as exc:
         return [Outcome(model, m, None, exc.diagnostics) for m in mappings], sources
     outcomes: list[Outcome] = []
     for m in mappings:
         try:
-            sea = load_sea(m, sla, limits=limits)
+            file, text = read(m)
+            sea = load_sea_text(text, sla, file, limits=limits)
         except LoadError as exc:
             outcomes.append(Outcome(model, m, None, exc.diagnostics))
             continue

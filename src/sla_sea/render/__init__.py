@@ -1,7 +1,9 @@
 """Renderers: pure functions from a report (or input diagnostics) to text.
 
-Each format is a module; :data:`RENDERERS` maps the ``--format`` name to a
-function ``(outcome, sources) -> str`` where ``outcome`` is a :class:`Outcome`.
+Each format is a module: ``text`` and ``json`` are always loaded by
+``sla check``; ``junit``, ``sarif`` and ``github`` each expose
+``render(outcomes, sources) -> str`` and are imported only when asked for
+(``sla_sea.cli.check.render`` picks the module from the ``--format`` name).
 """
 
 from __future__ import annotations
