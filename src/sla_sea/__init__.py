@@ -11,37 +11,73 @@ Public API::
     run = sla_sea.simulate(sla, sea, impls)        # the executor
     page = sla_sea.report_html(report)      # the HTML report (fragment=True in a notebook)
 
-Heavy dependencies (cvxpy, matplotlib, mosaik) are imported only by the
+Every name is imported on first use, so ``import sla_sea`` costs nothing and
+heavy dependencies (cvxpy, matplotlib, mosaik) are imported only by the
 functions that need them.
 """
 
 from __future__ import annotations
 
+import importlib
 from typing import TYPE_CHECKING, Any
-
-from sla_sea.chains import ChainMetrics, JobChain, chain_metrics
-from sla_sea.checker import CheckOptions, check, is_valid, iter_diagnostics
-from sla_sea.diagnostics import Diagnostic, LoadError, Severity
-from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
-from sla_sea.model import (
-    CoincidenceConstraint,
-    Dataflow,
-    LatencyConstraint,
-    Model,
-    Path,
-    Processor,
-    Sea,
-    Sla,
-)
-from sla_sea.report import Report
-from sla_sea.timeline import Timeline, predict
 
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
     from sla_sea.allocator import allocate
+    from sla_sea.chains import ChainMetrics, JobChain, chain_metrics
+    from sla_sea.checker import CheckOptions, check, is_valid, iter_diagnostics
+    from sla_sea.diagnostics import Diagnostic, LoadError, Severity
     from sla_sea.engines.inprocess import simulate
+    from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
+    from sla_sea.model import (
+        CoincidenceConstraint,
+        Dataflow,
+        LatencyConstraint,
+        Model,
+        Path,
+        Processor,
+        Sea,
+        Sla,
+    )
     from sla_sea.render.html import report_html
+    from sla_sea.report import Report
+    from sla_sea.timeline import Timeline, predict
+
+#: Where each public name lives. Every name is imported on first use (PEP 562):
+#: importing any submodule runs this file, so eager imports here would make
+#: ``sla-check`` load the timeline, and the allocator entry would pull in cvxpy,
+#: which checking must not pay for.
+_HOMES: dict[str, str] = {
+    "ChainMetrics": "sla_sea.chains",
+    "JobChain": "sla_sea.chains",
+    "chain_metrics": "sla_sea.chains",
+    "CheckOptions": "sla_sea.checker",
+    "check": "sla_sea.checker",
+    "is_valid": "sla_sea.checker",
+    "iter_diagnostics": "sla_sea.checker",
+    "Diagnostic": "sla_sea.diagnostics",
+    "LoadError": "sla_sea.diagnostics",
+    "Severity": "sla_sea.diagnostics",
+    "load_sea": "sla_sea.loader",
+    "load_sea_text": "sla_sea.loader",
+    "load_sla": "sla_sea.loader",
+    "load_sla_text": "sla_sea.loader",
+    "CoincidenceConstraint": "sla_sea.model",
+    "Dataflow": "sla_sea.model",
+    "LatencyConstraint": "sla_sea.model",
+    "Model": "sla_sea.model",
+    "Path": "sla_sea.model",
+    "Processor": "sla_sea.model",
+    "Sea": "sla_sea.model",
+    "Sla": "sla_sea.model",
+    "Report": "sla_sea.report",
+    "Timeline": "sla_sea.timeline",
+    "predict": "sla_sea.timeline",
+    "allocate": "sla_sea.allocator",
+    "simulate": "sla_sea.engines.inprocess",
+    "report_html": "sla_sea.render.html",
+}
 
 __all__ = [
     "ChainMetrics",
@@ -77,19 +113,14 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    # Lazy: importing the allocator pulls in cvxpy, which checking must not pay for.
-    if name == "allocate":
-        from sla_sea.allocator import allocate  # noqa: PLC0415
+    home = _HOMES.get(name)
+    if home is None:
+        msg = f"module 'sla_sea' has no attribute {name!r}"
+        raise AttributeError(msg)
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value  # later lookups skip this function
+    return value
 
-        return allocate
-    if name == "simulate":
-        from sla_sea.engines.inprocess import simulate  # noqa: PLC0415
 
-        return simulate
-    if name == "report_html":
-        # Lazy too: `sla-check` without `--format html` loads no HTML code.
-        from sla_sea.render.html import report_html  # noqa: PLC0415
-
-        return report_html
-    msg = f"module 'sla_sea' has no attribute {name!r}"
-    raise AttributeError(msg)
+def __dir__() -> list[str]:
+    return sorted(__all__)
