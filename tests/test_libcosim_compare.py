@@ -9,8 +9,9 @@ libcosimpy, and imported with ``sla import`` (which writes the SLA and the SEA,
   producer step that ``sla_sea.semantics.readrule.read_rule`` predicts for the imported SEA,
   also along chains of forwarded stamps (multi-hop provenance): on R-ROSACE's
   topology (15 simulators at 5/10/20 ms, the cross-wired flags) and on random
-  multi-rate systems (``SLA_LIBCOSIM_SYSTEMS``, default 200: step sizes 1..6 ms,
-  feedback loops, self-loops, fan-in and fan-out);
+  multi-rate systems (step sizes 1..6 ms, feedback loops, self-loops, fan-in
+  and fan-out: the first 50 of a seeded sequence in the default run, its first
+  200 under ``-m slow``, which CI runs; ``SLA_LIBCOSIM_SYSTEMS`` sets the 200);
 - the same stamp FMUs run by sla_sea's own executor under the imported SEA read
   what libcosim reads;
 - a coincidence constraint that ``sla-check`` reports violated shows, in
@@ -50,6 +51,9 @@ from tests.stamp_cosim import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
+#: Random systems of the default run; the slow run takes SYSTEMS from the same sequence.
+SEED = 20261215
+QUICK_SYSTEMS = 50
 SYSTEMS = int(os.environ.get("SLA_LIBCOSIM_SYSTEMS", "200"))
 
 
@@ -127,24 +131,33 @@ class TestReadForRead:
         assert ours == theirs
 
     def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
-        """SYSTEMS random systems; the non-harmonic ones also refute every-step reading."""
-        rng = random.Random(20261215)
-        reads = refuted = 0
-        for i in range(SYSTEMS):
-            system = random_system(rng)
-            folder = tmp_path / f"s{i}"
-            osp = write_osp(system, folder, stamp_fmus)
-            sla, sea = sla_import(osp)
-            duration = duration_for(system)
-            seen = run_libcosim(folder, system, duration)
-            expected = predict(system, sla, sea, duration)
-            assert first_difference(expected, seen) == [], f"system {i}: {system}"
-            reads += len(seen)
-            naive = predict(system, *one_processor_each(system), duration)
-            refuted += naive != seen
-        # The test discriminates: the paper's every-step SEA is wrong for many of them.
-        assert refuted > SYSTEMS // 10
-        assert reads > 100 * SYSTEMS
+        """50 random systems; the non-harmonic ones also refute every-step reading."""
+        _compare_random(stamp_fmus, tmp_path, count=QUICK_SYSTEMS)
+
+    @pytest.mark.slow
+    def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """The first SYSTEMS of the same sequence (200: the figures of docs/fmi.md)."""
+        _compare_random(stamp_fmus, tmp_path, count=SYSTEMS)
+
+
+def _compare_random(stamp_fmus: dict[int, Path], tmp_path: Path, *, count: int) -> None:
+    rng = random.Random(SEED)
+    reads = refuted = 0
+    for i in range(count):
+        system = random_system(rng)
+        folder = tmp_path / f"s{i}"
+        osp = write_osp(system, folder, stamp_fmus)
+        sla, sea = sla_import(osp)
+        duration = duration_for(system)
+        seen = run_libcosim(folder, system, duration)
+        expected = predict(system, sla, sea, duration)
+        assert first_difference(expected, seen) == [], f"system {i}: {system}"
+        reads += len(seen)
+        naive = predict(system, *one_processor_each(system), duration)
+        refuted += naive != seen
+    # The test discriminates: the paper's every-step SEA is wrong for many of them.
+    assert refuted > count // 10
+    assert reads > 100 * count
 
 
 COINCIDENCE_MODEL = """sla: coincidence
