@@ -24,15 +24,15 @@ pytest.importorskip("cvxpy")
 from sla_sea.allocator import (
     AllocationError,
     AllocationOptions,
-    ConfigError,
     allocate,
-    parse_options,
     render_mapping,
 )
 from sla_sea.allocator.encoding import candidate_timesteps, encode_constraint
 from sla_sea.allocator.verify import loads, traffic
 from sla_sea.cli import main
+from sla_sea.diagnostics import LoadError
 from sla_sea.loader import load_sea, load_sla
+from sla_sea.loading.allocation_file import load_options_text
 
 ROOT = FsPath(__file__).resolve().parent.parent
 FIG9 = ROOT / "examples" / "fig9" / "model.yaml"
@@ -338,22 +338,21 @@ class TestOutput:
 
 class TestConfig:
     def test_every_problem_is_reported(self) -> None:
-        """An options file with several mistakes lists all of them."""
-        with pytest.raises(ConfigError) as info:
-            parse_options({"processors": 0, "objective": "speed", "colour": 1}, "a.yaml")
-        assert len(info.value.problems) == 3
+        """An options file with several mistakes lists all of them, each at its line."""
+        with pytest.raises(LoadError) as info:
+            load_options_text("processors: 0\nobjective: speed\ncolour: 1\n", "a.yaml")
+        got = [(d.code, str(d.span)) for d in info.value.diagnostics]
+        assert got == [("E106", "a.yaml:1:13"), ("E106", "a.yaml:2:12"), ("E103", "a.yaml:3:1")]
 
     def test_valid_file_parses(self) -> None:
-        """A complete options mapping becomes the matching AllocationOptions."""
-        opts = parse_options(
-            {
-                "processors": ["lp1", "hil"],
-                "objective": "balance",
-                "load_bound": 0.5,
-                "pinned": {"engine": "hil"},
-                "together": [["a", "b"]],
-                "timesteps": {"hil": 5},
-            }
+        """A complete options file becomes the matching AllocationOptions."""
+        opts = load_options_text(
+            "processors: [lp1, hil]\n"
+            "objective: balance\n"
+            "load_bound: 0.5\n"
+            "pinned: {engine: hil}\n"
+            "together: [[a, b]]\n"
+            "timesteps: {hil: 5}\n"
         )
         assert opts == AllocationOptions(
             processors=("lp1", "hil"),

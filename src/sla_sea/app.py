@@ -7,18 +7,23 @@ on stderr, exit 2: the CLI's guard renders :class:`InputError`).
 errors per mapping, so it returns them as outcomes instead of raising.
 Commands that run user code (``sla simulate``) report an exception raised
 in that code as the user's, never as bad input nor as an internal error.
+:func:`load_allocation` adds ``sla allocate``'s options file, read the same way.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from sla_sea.checker import CheckOptions, check
 from sla_sea.diagnostics import Diagnostic, InputError, LoadError
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla_text, read_source
 from sla_sea.model import Sea, Sla
 from sla_sea.render.outcome import Outcome
+
+if TYPE_CHECKING:
+    from sla_sea.allocator.config import AllocationOptions
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,6 +74,37 @@ def load_inputs(
     if problems:
         raise InputError(problems, sources)
     return Inputs(sla, tuple(seas), sources)
+
+
+def load_allocation(
+    model: str, near: str | None, config: str | None, *, limits: LoadLimits | None = None
+) -> tuple[Inputs, AllocationOptions | None]:
+    """``sla allocate``'s inputs: the model, the mapping to repair, the options file.
+
+    Raises:
+        InputError: every problem of the options file and of the model (or the
+            mapping) at once.
+    """
+    # The allocator's options: only `sla allocate` pays for importing them.
+    from sla_sea.loading.allocation_file import load_options_text  # noqa: PLC0415
+
+    limits = limits or LoadLimits()
+    sources: dict[str, str] = {}
+    problems: list[Diagnostic] = []
+    options = None
+    if config is not None:
+        try:
+            file, text = _reader(sources, limits)(config)
+            options = load_options_text(text, file, limits=limits)
+        except LoadError as exc:
+            problems.extend(exc.diagnostics)
+    try:
+        inputs = load_inputs(model, [near] if near else [], limits=limits)
+    except InputError as exc:
+        raise InputError((*problems, *exc.diagnostics), {**sources, **exc.sources}) from None
+    if problems:
+        raise InputError(problems, {**sources, **inputs.sources})
+    return inputs, options
 
 
 def run_check(

@@ -13,8 +13,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-import yaml
-
+from sla_sea.loading.files import LoadLimits, parse, read_file
+from sla_sea.loading.yamlnodes import YScalar, YSeq
 from sla_sea.model import Value
 
 
@@ -42,16 +42,23 @@ def structure_fmus(model_file: str) -> StructureFmus:
 
     The model file has been loaded (and validated) before: problems here mean
     there is nothing to run as an FMU, never an error.
+
+    Raises:
+        LoadError: the file cannot be read (the caller treats it as "no FMU").
     """
-    with open(model_file, encoding="utf-8") as f:
-        data = yaml.safe_load(f)
-    spec = data.get("structure") if isinstance(data, dict) else None
-    if spec is None:
+    limits = LoadLimits()
+    file, text = read_file(model_file, limits)
+    root, _ = parse(text, file, limits, ("structure: system.ssp",))
+    spec = next(
+        (v for k, v in root.entries if isinstance(k, YScalar) and k.text == "structure"), None
+    )
+    items = spec.items if isinstance(spec, YSeq) else () if spec is None else (spec,)
+    names = [n.text for n in items if isinstance(n, YScalar)]
+    if not names:
         return StructureFmus()
     # Only a model file with `structure:` pays for the readers.
     from sla_sea.importers import read_fmus, read_structure  # noqa: PLC0415
     base = os.path.dirname(model_file)
-    names = [spec] if isinstance(spec, str) else [str(s) for s in spec]
     files = [os.path.join(base, n) for n in names]
     if all(f.lower().endswith(".fmu") for f in files):
         present = [f for f in files if os.path.isfile(f)]

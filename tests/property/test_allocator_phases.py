@@ -45,10 +45,12 @@ from sla_sea.model import (
 pytest.importorskip("cvxpy")
 
 from sla_sea.allocator import allocate
-from sla_sea.allocator.config import AllocationOptions, ConfigError, parse_options
+from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.output import render_mapping
 from sla_sea.allocator.verify import traffic
 from sla_sea.cli import main
+from sla_sea.diagnostics import LoadError
+from sla_sea.loading.allocation_file import load_options_text
 
 pytestmark = pytest.mark.property
 
@@ -102,11 +104,13 @@ class TestTwoLetTasks:
         assert got == {("lp1", ("a",), 10, 3), ("lp2", ("b",), 10, 7)}
 
     def test_options_file_key(self) -> None:
-        assert parse_options({"phases": True}).phases
+        assert load_options_text("phases: true").phases
         assert not AllocationOptions().phases
-        with pytest.raises(ConfigError) as info:
-            parse_options({"phases": "yes"}, "a.yaml")
-        assert info.value.problems == ("`phases` must be true or false",)
+        with pytest.raises(LoadError) as info:
+            load_options_text("phases: 'yes'", "a.yaml")
+        assert [str(d) for d in info.value.diagnostics] == [
+            "a.yaml:1:9: error[E104]: `phases` must be true or false, not the string `yes`"
+        ]
 
     def test_cli_writes_the_phase(self, tmp_path: FsPath) -> None:
         sla_file = tmp_path / "let.yaml"

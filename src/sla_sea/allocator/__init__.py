@@ -4,12 +4,13 @@
 with HiGHS through cvxpy (``solve.py``, imported on demand), verifies each
 proposal with the exact checker (``verify.py``) and cuts what fails, until a
 verified optimum or a proof of infeasibility with a named conflict. See
-``docs/allocation.md``.
+``docs/allocation.md``. The options file is read by the input boundary
+(``sla_sea.loading.allocation_file.load_options``), like the model file.
 """
 
 from __future__ import annotations
 
-from sla_sea.allocator.config import AllocationOptions, ConfigError, load_options, parse_options
+from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.output import render_mapping
 from sla_sea.allocator.problem import AllocationError
 from sla_sea.allocator.repair import RepairDistance, distance, moves
@@ -20,12 +21,9 @@ __all__ = [
     "AllocationError",
     "AllocationOptions",
     "AllocationResult",
-    "ConfigError",
     "RepairDistance",
     "allocate",
     "distance",
-    "load_options",
     "moves",
-    "parse_options",
     "render_mapping",
 ]

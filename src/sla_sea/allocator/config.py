@@ -1,19 +1,19 @@
-"""Allocation options, from keyword arguments or an options file (``allocation.yaml``).
+"""Allocation options: what the allocator honours and optimises, and their checks.
 
-The file lets an engineer keep the requirements of repeated allocations (pinned
-hardware-in-the-loop models, load bounds, fixed timesteps) next to the model
-file. Its format is documented in ``docs/allocation.md``; every problem in it is
-reported at once, with the key that is wrong.
+They come from keyword arguments (``allocate(sla, processors=3)``, checked by
+:func:`option_problems`), the command line, or an options file
+(``allocation.yaml``), which the input boundary reads like every other file, with
+located diagnostics (``loading/allocation_file.py``). The file lets an engineer
+keep the requirements of repeated allocations (pinned hardware-in-the-loop
+models, load bounds, fixed timesteps) next to the model file; its format is
+documented in ``docs/allocation.md``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from pathlib import Path as FsPath
 from typing import Any, Literal
-
-import yaml
 
 Objective = Literal["traffic", "balance", "processors"]
 TimestepRule = Literal["gcd", "free"]
@@ -43,15 +43,6 @@ CONFIG_KEYS: tuple[str, ...] = (
     "solver",
     "partitioner",
 )
-
-
-class ConfigError(Exception):
-    """The options file (or the options) are invalid; ``problems`` lists every one."""
-
-    def __init__(self, file: str, problems: tuple[str, ...]) -> None:
-        self.file = file
-        self.problems = problems
-        super().__init__("\n".join(f"{file}: {p}" for p in problems))
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,133 +92,54 @@ class AllocationOptions:
         return replace(self, **{k: v for k, v in overrides.items() if v is not None})
 
 
-def _names(value: Any, key: str, problems: list[str]) -> tuple[str, ...] | None:
-    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        problems.append(f"`{key}` must be a list of model names")
-        return None
-    return tuple(value)
+def _positive(value: object, integer: bool = False) -> bool:
+    kinds = int if integer else int | float
+    return isinstance(value, kinds) and not isinstance(value, bool) and value > 0
 
 
-def _groups(value: Any, key: str, problems: list[str]) -> tuple[tuple[str, ...], ...]:
-    if not isinstance(value, list):
-        problems.append(f"`{key}` must be a list of groups (lists of model names)")
-        return ()
-    out: list[tuple[str, ...]] = []
-    for i, g in enumerate(value):
-        names = _names(g, f"{key}[{i}]", problems)
-        if names is not None:
-            if len(names) < 2:
-                problems.append(f"`{key}[{i}]` must name at least two models")
-            out.append(names)
-    return tuple(out)
+def _group_problems(key: str, groups: object) -> list[str]:
+    if not isinstance(groups, tuple):
+        return [f"`{key}` must be a sequence of groups of model names"]
+    problems: list[str] = []
+    for i, g in enumerate(groups, start=1):
+        if not isinstance(g, tuple) or not all(isinstance(m, str) for m in g):
+            problems.append(f"group {i} of `{key}` must be a sequence of model names")
+        elif len(set(g)) < 2:
+            problems.append(f"group {i} of `{key}` must name at least two different models")
+    return problems
 
 
-def _number(value: Any, key: str, problems: list[str], *, integer: bool = False) -> Any:
-    wrong_type = isinstance(value, bool) or not isinstance(value, int | float)
-    if wrong_type or (integer and not isinstance(value, int)) or value <= 0:
-        kind = "a positive integer" if integer else "a positive number"
-        problems.append(f"`{key}` must be {kind}, not `{value!r}`")
-        return None
-    return value
+def option_problems(opts: AllocationOptions) -> list[str]:
+    """What is wrong with options built in Python (the options file reports its own, located).
 
-
-def _processors_option(v: Any, problems: list[str]) -> int | tuple[str, ...] | None:
-    """``processors``: a count, or a list of distinct names."""
-    if isinstance(v, list):
-        names = _names(v, "processors", problems)
-        if names is not None and (not names or len(set(names)) != len(names)):
-            problems.append("`processors` must list distinct names, at least one")
-        return names
-    count: int | None = _number(v, "processors", problems, integer=True)
-    return count
-
-
-def parse_options(data: Any, file: str = "<options>") -> AllocationOptions:
-    """Validate a parsed options mapping into :class:`AllocationOptions`.
-
-    Raises:
-        ConfigError: with every problem found, not only the first.
+    The same rules as the file: counts and timesteps positive integers, numbers
+    positive, each choice one of its names, groups of at least two models.
     """
     problems: list[str] = []
-    if data is None:
-        data = {}
-    if not isinstance(data, dict):
-        raise ConfigError(file, ("the options file must be a mapping of option: value",))
-    for key in data:
-        if key not in CONFIG_KEYS:
-            problems.append(f"unknown option `{key}` (known: {', '.join(CONFIG_KEYS)})")
-    kw: dict[str, Any] = {}
-    if "processors" in data:
-        procs = _processors_option(data["processors"], problems)
-        if procs is not None:
-            kw["processors"] = procs
-    for key in ("exact", "phases"):
-        if key in data:
-            if not isinstance(data[key], bool):
-                problems.append(f"`{key}` must be true or false")
-            else:
-                kw[key] = data[key]
+    procs = opts.processors
+    if isinstance(procs, tuple):
+        if not procs or len(set(procs)) != len(procs) or not all(isinstance(p, str) for p in procs):
+            problems.append("`processors` must list distinct processor names, at least one")
+    elif not _positive(procs, integer=True):
+        problems.append(f"`processors` must be a positive integer, not `{procs!r}`")
     for key, allowed in (
         ("objective", OBJECTIVES),
         ("timestep_rule", TIMESTEP_RULES),
         ("solver", SOLVER_NAMES),
         ("partitioner", PARTITIONER_NAMES),
     ):
-        if key in data:
-            if data[key] not in allowed:
-                problems.append(f"`{key}` must be one of {', '.join(allowed)}")
-            else:
-                kw[key] = data[key]
+        value = getattr(opts, key)
+        if value not in allowed:
+            problems.append(f"`{key}` must be one of {', '.join(allowed)}, not `{value!r}`")
     for key in ("load_bound", "time_limit", "mip_gap"):
-        if key in data:
-            v = _number(data[key], key, problems)
-            if v is not None:
-                kw[key] = float(v)
-    if "sea" in data:
-        if not isinstance(data["sea"], str):
-            problems.append("`sea` must be a name")
-        else:
-            kw["sea"] = data["sea"]
-    if "pinned" in data:
-        v = data["pinned"]
-        if not isinstance(v, dict) or not all(
-            isinstance(k, str) and isinstance(p, str) for k, p in v.items()
-        ):
-            problems.append("`pinned` must map model names to processor names")
-        else:
-            kw["pinned"] = dict(v)
-    if "timesteps" in data:
-        v = data["timesteps"]
-        if not isinstance(v, dict):
-            problems.append("`timesteps` must map processor names to timesteps")
-        else:
-            ts: dict[str, int] = {}
-            for k, t in v.items():
-                if _number(t, f"timesteps.{k}", problems, integer=True) is not None:
-                    ts[str(k)] = t
-            kw["timesteps"] = ts
-    for key in ("together", "apart"):
-        if key in data:
-            kw[key] = _groups(data[key], key, problems)
-    if problems:
-        raise ConfigError(file, tuple(problems))
-    return AllocationOptions(**kw)
-
-
-def load_options(path: str) -> AllocationOptions:
-    """Read and validate an allocation options file.
-
-    Raises:
-        ConfigError: the file cannot be read, is not YAML, or has invalid options.
-    """
-    try:
-        text = FsPath(path).read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise ConfigError(path, (f"cannot read the file: {exc.strerror or exc}",)) from exc
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(path, (f"not valid YAML{where}",)) from exc
-    return parse_options(data, path)
+        value = getattr(opts, key)
+        if value is not None and not _positive(value):
+            problems.append(f"`{key}` must be a positive number, not `{value!r}`")
+    problems.extend(
+        f"the timestep of `{p}` must be a positive integer, not `{t!r}`"
+        for p, t in opts.timesteps.items()
+        if not _positive(t, integer=True)
+    )
+    problems.extend(_group_problems("together", opts.together))
+    problems.extend(_group_problems("apart", opts.apart))
+    return problems

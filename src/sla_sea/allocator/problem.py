@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from sla_sea.allocator import families as fam
-from sla_sea.allocator.config import AllocationOptions
+from sla_sea.allocator.config import AllocationOptions, option_problems
 from sla_sea.allocator.encoding import (
     ConstraintEncoding,
     NoGood,
@@ -59,12 +59,14 @@ class AllocationProblem:
 
 
 def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str]) -> None:
-    """Reject requests that name unknown models or processors, with every problem.
+    """Reject invalid option values and requests that name unknown models or processors.
+
+    Every problem is listed, not only the first.
 
     Raises:
         AllocationError: the options do not fit the SLA.
     """
-    problems: list[str] = []
+    problems = option_problems(opts)
     known = set(sla.model_names)
     procs = set(processors)
     for m, p in opts.pinned.items():
@@ -79,13 +81,11 @@ def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str
             problems.extend(
                 f"`{key}` names `{m}`, which is not in the SLA" for m in g if m not in known
             )
-    for p, t in opts.timesteps.items():
+    for p in opts.timesteps:
         if p not in procs:
             problems.append(
                 f"timestep given for `{p}`, which is not one of {', '.join(processors)}"
             )
-        elif t <= 0:
-            problems.append(f"timestep of `{p}` must be positive")
     if opts.exact and len(processors) > len(known):
         problems.append(
             f"exactly {len(processors)} processors cannot be used by {len(known)} models"

@@ -152,24 +152,20 @@ def _check_numbers(args: argparse.Namespace) -> str | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sla_sea.allocator import AllocationError, ConfigError  # noqa: PLC0415 - lazy solver stack
+    from sla_sea.allocator import AllocationError  # noqa: PLC0415 - lazy solver stack
     from sla_sea.optional import MissingDependencyError  # noqa: PLC0415
 
     try:
         return _run(args)
-    except ConfigError as exc:
-        for prob in exc.problems:
-            sys.stderr.write(f"error: {exc.file}: {prob}\n")
-        return 2
     except (AllocationError, MissingDependencyError, ValueError) as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
 
 
-def _options(args: argparse.Namespace, near: Any) -> Any:
-    from sla_sea.allocator import AllocationOptions, load_options  # noqa: PLC0415
+def _options(args: argparse.Namespace, near: Any, config: Any) -> Any:
+    from sla_sea.allocator import AllocationOptions  # noqa: PLC0415
 
-    base = load_options(args.config) if args.config else AllocationOptions()
+    base = config or AllocationOptions()
     pins = _pairs(args.pin, "pin")
     timesteps = _timesteps(args.timestep)
     processors: Any = args.processors
@@ -201,7 +197,7 @@ def _options(args: argparse.Namespace, near: Any) -> Any:
 def _run(args: argparse.Namespace) -> int:
     from sla_sea.allocator.progress import Progress  # noqa: PLC0415
     from sla_sea.allocator.solve import allocate_with  # noqa: PLC0415
-    from sla_sea.app import load_inputs  # noqa: PLC0415
+    from sla_sea.app import load_allocation  # noqa: PLC0415
     from sla_sea.optional import require  # noqa: PLC0415
 
     # Before any work: the solver stack is an extra (exit 2, one line naming it).
@@ -211,11 +207,12 @@ def _run(args: argparse.Namespace) -> int:
     if problem:
         sys.stderr.write(f"error: {problem}\n")
         return 2
-    # Bad input: the same located report with snippets as every command (app layer).
-    inputs = load_inputs(args.model, [args.near] if args.near else [])
+    # Bad input (the options file too): the same located report with snippets as
+    # every command (app layer).
+    inputs, config = load_allocation(args.model, args.near, args.config)
     sla = inputs.sla
     near = inputs.seas[0] if args.near else None
-    opts = _options(args, near)
+    opts = _options(args, near, config)
     live = not args.quiet and sys.stderr.isatty()
     with Progress(sys.stderr, live=live) as progress:
         result = allocate_with(sla, opts, near=near, progress=progress)

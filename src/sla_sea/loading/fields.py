@@ -234,10 +234,15 @@ class Reader:
 
     # -- numbers ------------------------------------------------------------
 
-    def integer(self, node: YNode, what: str, key: str, *, minimum: int, time: bool) -> int | None:
-        """An integer ``>= minimum``; ``time`` values get hints about the time unit."""
+    def integer(
+        self, node: YNode, what: str, key: str, *, minimum: int, time: bool, example: str = ""
+    ) -> int | None:
+        """An integer ``>= minimum``; ``time`` values get hints about the time unit.
+
+        ``example`` (how the key is written) defaults to the model files' :data:`EXAMPLES`.
+        """
         unit = f"`{self.unit}`" if self.unit else "the time unit"
-        example = code(EXAMPLES.get(key, f"{key}: 10"))
+        example = code(example or EXAMPLES.get(key, f"{key}: 10"))
         kind = f"an integer number of {unit}" if time else "an integer"
         if isinstance(node, YScalar) and node.tag == "int":
             value = node.value

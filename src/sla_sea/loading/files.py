@@ -13,7 +13,7 @@ from typing import BinaryIO
 
 from sla_sea.diagnostics import LoadError
 from sla_sea.loading.reporter import Reporter
-from sla_sea.loading.yamlnodes import YMap, YScalar, kind_name
+from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, kind_name
 from sla_sea.loading.yamlread import parse_document
 from sla_sea.source import Span
 
@@ -109,10 +109,12 @@ def _too_large(file: str, max_bytes: int) -> tuple[str, str, str]:
     )
 
 
-def parse(
-    text: str, file: str, limits: LoadLimits, minimal: tuple[str, ...]
-) -> tuple[YMap, Reporter]:
-    """The document's root mapping, or ``LoadError`` if there is no usable document."""
+def parse_root(text: str, file: str, limits: LoadLimits) -> tuple[YNode | None, Reporter]:
+    """The document's root node within ``limits`` (``None`` if none), and its diagnostics.
+
+    Raises:
+        LoadError: the text is larger than ``limits.max_bytes`` (E107).
+    """
     report = Reporter()
     if len(text) > limits.max_bytes or (
         len(text) * 4 > limits.max_bytes and len(text.encode("utf-8")) > limits.max_bytes
@@ -124,9 +126,21 @@ def parse(
     text = text.removeprefix("\ufeff")
     doc = parse_document(text, file, max_nodes=limits.max_nodes, max_depth=limits.max_depth)
     report.diagnostics.extend(doc.diagnostics)
-    root = doc.root
+    return doc.root, report
+
+
+def is_blank(root: YNode | None) -> bool:
+    """Whether a document holds nothing but comments (an empty scalar)."""
+    return isinstance(root, YScalar) and root.tag == "null" and root.text == ""
+
+
+def parse(
+    text: str, file: str, limits: LoadLimits, minimal: tuple[str, ...]
+) -> tuple[YMap, Reporter]:
+    """The document's root mapping, or ``LoadError`` if there is no usable document."""
+    root, report = parse_root(text, file, limits)
     nothing = root is None and not report.diagnostics
-    blank = isinstance(root, YScalar) and root.tag == "null" and root.text == ""
+    blank = is_blank(root)
     start_from = "start from a minimal document: " + ", ".join(f"`{line}`" for line in minimal)
     if nothing or blank:
         report.error("E111", "file is empty", Span.point(file), "no document", help=start_from)
