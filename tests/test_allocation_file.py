@@ -13,9 +13,10 @@ from pathlib import Path as FsPath
 import pytest
 
 from sla_sea.allocator import AllocationOptions
+from sla_sea.allocator.config import CONFIG_KEYS
 from sla_sea.cli import main
 from sla_sea.diagnostics import Diagnostic, LoadError
-from sla_sea.loading.allocation_file import load_options, load_options_text
+from sla_sea.loading.allocation_file import _READERS, load_options, load_options_text
 from sla_sea.loading.files import LoadLimits
 
 ROOT = FsPath(__file__).resolve().parent.parent
@@ -61,6 +62,10 @@ class TestValues:
             solver="none",
             partitioner="metis",
         )
+
+    def test_every_key_has_a_reader(self) -> None:
+        """A key added to ``CONFIG_KEYS`` without a reader would be an internal error."""
+        assert set(_READERS) == set(CONFIG_KEYS)
 
     @pytest.mark.parametrize("text", ["", "# only a comment\n", "---\n"])
     def test_no_document_means_the_defaults(self, text: str) -> None:
