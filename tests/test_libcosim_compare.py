@@ -11,7 +11,7 @@ libcosimpy, and imported with ``sla import`` (which writes the SLA and the SEA,
   topology (15 simulators at 5/10/20 ms, the cross-wired flags) and on random
   multi-rate systems (step sizes 1..6 ms, feedback loops, self-loops, fan-in
   and fan-out: the first 50 of a seeded sequence in the default run, its first
-  200 under ``-m slow``, which CI runs; ``SLA_LIBCOSIM_SYSTEMS`` sets the 200);
+  200 under ``-m deep``, which CI runs; ``SLA_LIBCOSIM_SYSTEMS`` sets the 200);
 - the same stamp FMUs run by sla_sea's own executor under the imported SEA read
   what libcosim reads;
 - a coincidence constraint that ``sla-check`` reports violated shows, in
@@ -134,7 +134,7 @@ class TestReadForRead:
         """50 random systems; the non-harmonic ones also refute every-step reading."""
         _compare_random(stamp_fmus, tmp_path, count=QUICK_SYSTEMS)
 
-    @pytest.mark.slow
+    @pytest.mark.deep
     def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
         """The first SYSTEMS of the same sequence (200: the figures of docs/fmi.md)."""
         _compare_random(stamp_fmus, tmp_path, count=SYSTEMS)

@@ -14,7 +14,7 @@ import itertools
 from unittest import mock
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from sla_sea.checker import is_valid
@@ -31,6 +31,7 @@ from sla_sea.model import (
     Sla,
     default_timestep,
 )
+from tests.property.budget import costly
 
 pytest.importorskip("cvxpy")
 
@@ -147,13 +148,13 @@ def value(sla: Sla, sea: Sea, objective: str) -> float:
 
 
 class TestAllocatorAgainstBruteForce:
-    @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(20)
     @given(small_slas(), st.sampled_from(("traffic", "balance", "processors")))
     def test_finds_the_brute_force_optimum(self, sla: Sla, objective: str) -> None:
         """The allocator finds a valid mapping exactly when one exists, with the optimal value."""
         _agrees_with_brute_force(sla, objective)
 
-    @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(15)
     @given(small_slas(), st.sampled_from(("traffic", "balance")))
     def test_pairwise_encoding_matches_brute_force(self, sla: Sla, objective: str) -> None:
         """With every group encoded by pairs of paths, answers agree and need no cut."""
@@ -163,7 +164,7 @@ class TestAllocatorAgainstBruteForce:
             assert result.cuts == 0
 
 
-    @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(10)
     @given(
         small_slas(),
         st.sampled_from(("traffic", "balance")),
@@ -176,7 +177,7 @@ class TestAllocatorAgainstBruteForce:
         pytest.importorskip("pyscipopt")
         _agrees_with_brute_force(sla, objective, solver=path[0], partitioner=path[1])
 
-    @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(10)
     @given(
         small_slas(),
         st.sampled_from(("traffic", "balance")),

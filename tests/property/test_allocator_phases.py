@@ -27,7 +27,7 @@ import math
 from pathlib import Path as FsPath
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from sla_sea.checker import is_valid
@@ -41,6 +41,7 @@ from sla_sea.model import (
     Sea,
     Sla,
 )
+from tests.property.budget import costly
 
 pytest.importorskip("cvxpy")
 
@@ -205,7 +206,7 @@ def phased_slas(draw: st.DrawFn) -> Sla:
 
 
 class TestPhasesAgainstBruteForce:
-    @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(12)
     @given(phased_slas())
     def test_feasible_exactly_when_brute_force_finds_a_mapping(self, sla: Sla) -> None:
         valid = brute_force(sla, 2)
@@ -219,7 +220,7 @@ class TestPhasesAgainstBruteForce:
         assert is_valid(sla, result.sea)
         assert traffic(sla, result.sea) == min(traffic(sla, s) for s in valid)
 
-    @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @costly(12)
     @given(phased_slas(), st.sampled_from(("traffic", "processors")))
     def test_gcd_rule_with_phases(self, sla: Sla, objective: str) -> None:
         """Under the gcd rule each group has one timestep: gcd of periods and offset distances."""
