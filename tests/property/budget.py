@@ -1,8 +1,9 @@
 """How many examples a costly property test draws: its base count times ``SLA_PROPERTY_SCALE``.
 
 The default run keeps the base counts small enough for the whole suite to stay
-quick; ``.ci/run`` runs these tests again with the scale at 4, so CI draws four
-times as many examples as a developer's default run.
+quick; ``.ci/run`` runs every test file that imports this module again with
+the scale at 4, so CI draws four times the examples of a developer's default
+run (twice the counts these tests had before the default run was shortened).
 """
 
 from __future__ import annotations

@@ -25,7 +25,6 @@ the first and last periods:
 
 from __future__ import annotations
 
-import os
 from bisect import bisect_right
 from collections.abc import Mapping
 from math import lcm
@@ -37,10 +36,11 @@ from sla_sea.chains import chain_metrics
 from sla_sea.engines.inprocess import simulate
 from sla_sea.latency import path_latency
 from sla_sea.model import Dataflow, Model, Path, Port, Processor, Sea, Sla, Value
+from tests.property.budget import examples
 from tests.property.strategies import PERIODS as SMALL_PERIODS
 from tests.property.strategies import seas, systems
 
-EXAMPLES = int(os.environ.get("SLA_CHAIN_EXAMPLES", "120"))
+EXAMPLES = examples(60)
 PERIODS = (1, 2, 5, 10, 20, 50, 100, 200, 1000)
 
 

@@ -11,7 +11,6 @@ Laws:
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping
 from dataclasses import replace
 
@@ -22,9 +21,10 @@ from sla_sea.latency import dataflow_latency
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.semantics.clock import hyperperiod
 from sla_sea.semantics.readrule import read_rule
+from tests.property.budget import examples
 from tests.property.strategies import simulator_systems, systems
 
-EXAMPLES = int(os.environ.get("SLA_DIFF_EXAMPLES", "300"))
+EXAMPLES = examples(150)
 
 
 class Echo:

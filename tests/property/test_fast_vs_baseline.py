@@ -17,7 +17,6 @@ self-loops and reconvergent paths:
 
 from __future__ import annotations
 
-import os
 from math import lcm
 
 import pytest
@@ -39,9 +38,10 @@ from sla_sea.origins import OriginPropagator
 from sla_sea.pathdag import path_dag
 from sla_sea.semantics.chain import Chain
 from sla_sea.semantics.clock import hyperperiod
+from tests.property.budget import examples
 from tests.property.strategies import loopy_systems
 
-EXAMPLES = int(os.environ.get("SLA_DIFF_EXAMPLES", "300"))
+EXAMPLES = examples(150)
 
 pytestmark = pytest.mark.property
 
