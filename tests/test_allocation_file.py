@@ -334,6 +334,32 @@ class TestCli:
         assert "error[E103]: unknown key `procesors` in the options file" in err
         assert "error[E106]: `period` of `A` must be positive, got 0" in err
 
+    def test_models_the_sla_lacks_are_located(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """fig9 declares A, B, C. Line 2 ``  a: lp1`` puts `a` at 2:3 (did you mean `A`?);
+        line 3 ``apart: [[A, Z]]`` puts `Z` at 3:13 (no close name: the models listed)."""
+        cfg = tmp_path / "allocation.yaml"
+        cfg.write_text("pinned:\n  a: lp1\napart: [[A, Z]]\n")
+        code = main(["allocate", str(FIG9), "--config", str(cfg)])
+        err = capsys.readouterr().err
+        assert code == 2
+        assert err.count("error[") == 2
+        assert f"error[E201]: unknown model `a` in `pinned`\n --> {cfg}:2:3\n" in err
+        assert "= help: did you mean `A`?" in err
+        assert f"error[E201]: unknown model `Z` in group 1 of `apart`\n --> {cfg}:3:13\n" in err
+        assert "= help: the SLA's models are `A`, `B`, `C`" in err
+
+    def test_model_names_unchecked_without_the_sla(self) -> None:
+        """Read alone (no SLA), any model name is accepted: the allocator checks it later."""
+        options = load_options_text("pinned: {Z: lp1}\n", "allocation.yaml")
+        assert dict(options.pinned) == {"Z": "lp1"}
+        with pytest.raises(LoadError) as info:
+            load_options_text("pinned: {Z: lp1}\n", "allocation.yaml", models=("A", "B"))
+        (d,) = info.value.diagnostics
+        assert d.span is not None
+        assert (d.code, d.span.line, d.span.column) == ("E201", 1, 10)
+
     def test_missing_file(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
         missing = tmp_path / "nothere.yaml"
         assert main(["allocate", str(FIG9), "--config", str(missing)]) == 2

@@ -91,19 +91,21 @@ def load_allocation(
     limits = limits or LoadLimits()
     sources: dict[str, str] = {}
     problems: list[Diagnostic] = []
+    try:
+        inputs: Inputs | None = load_inputs(model, [near] if near else [], limits=limits)
+    except InputError as exc:
+        inputs, problems, sources = None, list(exc.diagnostics), dict(exc.sources)
     options = None
     if config is not None:
+        # With the SLA loaded, a pinned or grouped model it lacks is located too.
+        models = inputs.sla.model_names if inputs is not None else None
         try:
             file, text = _reader(sources, limits)(config)
-            options = load_options_text(text, file, limits=limits)
+            options = load_options_text(text, file, limits=limits, models=models)
         except LoadError as exc:
             problems.extend(exc.diagnostics)
-    try:
-        inputs = load_inputs(model, [near] if near else [], limits=limits)
-    except InputError as exc:
-        raise InputError((*problems, *exc.diagnostics), {**sources, **exc.sources}) from None
-    if problems:
-        raise InputError(problems, {**sources, **inputs.sources})
+    if inputs is None or problems:
+        raise InputError(problems, {**sources, **(inputs.sources if inputs else {})})
     return inputs, options
 
 

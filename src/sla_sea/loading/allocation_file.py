@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from typing import Any, Final
 
 from sla_sea.allocator.config import (
@@ -29,6 +29,7 @@ from sla_sea.diagnostics import Label, LoadError
 from sla_sea.loading.fields import Reader
 from sla_sea.loading.files import LoadLimits, is_blank, parse_root, read_file
 from sla_sea.loading.reporter import Reporter, code, point
+from sla_sea.loading.suggest import Suggester
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq, kind_name
 from sla_sea.source import Span
 
@@ -67,9 +68,27 @@ _OTHER_FILE: Final = dict.fromkeys(
 class OptionsReader(Reader):
     """Reads the options file's root mapping into ``AllocationOptions`` keyword arguments."""
 
-    def __init__(self, report: Reporter) -> None:
+    def __init__(self, report: Reporter, models: Collection[str] | None = None) -> None:
         # Timesteps are in the model's time unit, which this file does not know.
         super().__init__(report, None)
+        # The SLA's models, when it loaded: a name it lacks is located here.
+        self.models = models
+        self.suggester = Suggester(models or ())
+
+    def _model(self, node: YNode, what: str) -> str | None:
+        """A model name; with the SLA known, one of its models."""
+        name = self.string(node, what)
+        if name is None or self.models is None or name in self.models:
+            return name
+        self.report.error(
+            "E201",
+            f"unknown model `{name}` in {what.removeprefix('model name in ')}",
+            node.span,
+            "no such model",
+            help=self.suggester.did_you_mean(name)
+            or f"the SLA's models are {', '.join(f'`{m}`' for m in sorted(self.models))}",
+        )
+        return None
 
     def load(self, root: YMap) -> dict[str, Any]:
         """The valid options, by key (complete only if nothing was reported)."""
@@ -189,7 +208,7 @@ class OptionsReader(Reader):
             return None
         out: dict[str, str] = {}
         for k, v in body.entries:
-            model = self.string(k, "model name in `pinned`")
+            model = self._model(k, "model name in `pinned`")
             where = f"processor of `{model}` in `pinned`" if model else "processor in `pinned`"
             processor = self.string(v, where)
             if model is not None and processor is not None:
@@ -236,7 +255,7 @@ class OptionsReader(Reader):
             group = self.sequence(item, what, example)
             if group is None:
                 continue
-            names = [self.string(m, f"model name in {what}") for m in group.items]
+            names = [self._model(m, f"model name in {what}") for m in group.items]
             valid = tuple(n for n in names if n is not None)
             if len(valid) == len(names) and len(set(valid)) < 2:
                 self.report.error(
@@ -265,9 +284,16 @@ _READERS: Final[dict[str, Callable[[OptionsReader, str, YNode], Any]]] = {
 
 
 def load_options_text(
-    text: str, file: str = "<options>", *, limits: LoadLimits = LoadLimits()
+    text: str,
+    file: str = "<options>",
+    *,
+    limits: LoadLimits = LoadLimits(),
+    models: Collection[str] | None = None,
 ) -> AllocationOptions:
     """Read allocation options from ``text`` (spans name ``file``); no document: the defaults.
+
+    ``models``: the SLA's model names, when the SLA is known; a pinned or
+    grouped model outside them is then a located E201 with a did-you-mean.
 
     Raises:
         LoadError: listing every problem found in the text.
@@ -286,7 +312,7 @@ def load_options_text(
             help="start from `processors: 3`",
         )
         raise LoadError(report.diagnostics)
-    values = OptionsReader(report).load(root)
+    values = OptionsReader(report, models).load(root)
     if report.diagnostics:
         raise LoadError(report.diagnostics)
     return AllocationOptions(**values)
