@@ -24,6 +24,8 @@ TIMESTEP_RULES: tuple[str, ...] = ("gcd", "free")
 SOLVER_NAMES: tuple[str, ...] = ("highs", "scip", "cpsat", "none")
 #: ``auto``: KaHIP, then METIS if KaHIP finds nothing; ``none``: no incumbent.
 PARTITIONER_NAMES: tuple[str, ...] = ("auto", "kahip", "metis", "none")
+#: The semidefinite traffic bound: ``auto`` when it fits the budget, always, never.
+SDP_MODES: tuple[str, ...] = ("auto", "on", "off")
 
 #: Keys of the options file, in documentation order.
 CONFIG_KEYS: tuple[str, ...] = (
@@ -42,6 +44,7 @@ CONFIG_KEYS: tuple[str, ...] = (
     "sea",
     "solver",
     "partitioner",
+    "sdp_bound",
 )
 
 
@@ -89,6 +92,8 @@ class AllocationOptions:
     solver: str = "highs"
     #: Where the first verified mapping comes from.
     partitioner: str = "auto"
+    #: The semidefinite lower bound on the traffic (``docs/allocation.md``).
+    sdp_bound: str = "auto"
 
     @property
     def processor_names(self) -> tuple[str, ...]:
@@ -172,6 +177,7 @@ def parse_options(data: Any, file: str = "<options>") -> AllocationOptions:
         ("timestep_rule", TIMESTEP_RULES),
         ("solver", SOLVER_NAMES),
         ("partitioner", PARTITIONER_NAMES),
+        ("sdp_bound", SDP_MODES),
     ):
         if key in data:
             if data[key] not in allowed:

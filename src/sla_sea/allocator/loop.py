@@ -39,6 +39,8 @@ class SearchLoop:
     interrupted: bool = False
     #: The best dual bound the solver proved (a lower bound on the objective).
     bound: float | None = None
+    #: The solver's own bound alone (``bound`` may also hold the semidefinite one).
+    solver_bound: float | None = None
     progress: Progress | None = None
 
     def remaining(self) -> float | None:
@@ -125,7 +127,8 @@ class SearchLoop:
     def _record_bound(self, out: MilpOutcome) -> None:
         if out.bound is not None:
             # Every objective is >= 0 (counts, loads, moves): a negative bound says nothing.
-            self.bound = max(out.bound, 0.0, self.bound or 0.0)
+            self.solver_bound = max(out.bound, 0.0, self.solver_bound or 0.0)
+            self.bound = max(self.solver_bound, self.bound or 0.0)
         if self.progress is not None:
             best = None if self.best is None else self.best.objective
             self.progress.update(f"exact search ({self.solves} solves)", best, self.bound)

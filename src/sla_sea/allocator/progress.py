@@ -23,6 +23,8 @@ class Progress:
         self.start = time.perf_counter()
         self.best: float | None = None
         self.bound: float | None = None
+        #: The semidefinite bound, shown beside the best bound when it ran.
+        self.sdp: float | None = None
         self.phase = "starting"
         self._lock = threading.Lock()
         self._stop = threading.Event()
@@ -37,17 +39,24 @@ class Progress:
             if bound is not None:
                 self.bound = bound
 
+    def set_sdp(self, value: float) -> None:
+        with self._lock:
+            self.sdp = value
+            self.bound = value if self.bound is None else max(self.bound, value)
+
     def line(self) -> str:
         with self._lock:
-            best, bound, phase = self.best, self.bound, self.phase
+            best, bound, phase, sdp = self.best, self.bound, self.phase, self.sdp
         elapsed = time.perf_counter() - self.start
         shown = "-" if best is None else f"{best:g}"
         low = "-" if bound is None else f"{bound:.4g}"
         gap = "-"
         if best is not None and bound is not None:
             gap = f"{max(0.0, best - bound) / max(abs(best), 1e-9):.1%}"
+        extra = "" if sdp is None else f" (sdp {sdp:.4g})"
         return (
-            f"{elapsed:6.1f} s  {phase:<22} best verified {shown:>8}  bound {low:>8}  gap {gap:>6}"
+            f"{elapsed:6.1f} s  {phase:<22} best verified {shown:>8}  bound {low:>8}{extra}"
+            f"  gap {gap:>6}"
         )
 
     def __enter__(self) -> Progress:

@@ -15,8 +15,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
+from sla_sea.allocator.bounds import first_bound
 from sla_sea.allocator.config import AllocationOptions
-from sla_sea.allocator.encoding import model_load
 from sla_sea.allocator.explain import explain as explain_conflict
 from sla_sea.allocator.explain import phrase
 from sla_sea.allocator.incumbent import Incumbent
@@ -185,8 +185,8 @@ def _allocate_once(
     loop.best, loop.start, more = warm_start(sla, problem, inc, deadline, solver)
     details.update(more)
     loop.interrupted = bool(details.get("interrupted"))
-    if near is None and opts.objective == "balance":
-        loop.bound = _balance_bound(sla, len(processors))
+    fresh = near is None and seed is None  # not a repair, not the second stage
+    loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
     if progress is not None:
         best = None if loop.best is None else loop.best.objective
         progress.update("exact search", best)
@@ -209,6 +209,7 @@ def _allocate_once(
                 "candidate_timesteps": problem.candidates,
                 "processors": processors,
                 "bound": loop.bound,
+                "solver_bound": loop.solver_bound,
                 **details,
             },
             **kw,
@@ -229,12 +230,6 @@ def _allocate_once(
             distance=rd,
         )
     return _no_mapping(status, loop, result, sla, opts, processors, deadline, explain=explain)
-
-
-def _balance_bound(sla: Sla, n_proc: int) -> float:
-    """A bound no solve is needed for: the mean load, or the heaviest model."""
-    each = [model_load(sla, m) for m in sla.model_names]
-    return max(sum(each) / n_proc, max(each, default=0.0))
 
 
 def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | None]:

@@ -107,6 +107,11 @@ def add_parser(sub: Any) -> None:
         choices=("auto", "kahip", "metis", "none"),
         help="first verified mapping from a graph partitioner (default auto)",
     )
+    p.add_argument(
+        "--sdp-bound",
+        choices=("auto", "on", "off"),
+        help="semidefinite lower bound on the traffic (default auto: when it fits the budget)",
+    )
     p.add_argument("--config", metavar="FILE", help="allocation options file (allocation.yaml)")
     p.add_argument(
         "--near", metavar="MAPPING", help="repair: the valid mapping closest to this one"
@@ -195,6 +200,7 @@ def _options(args: argparse.Namespace, near: Any) -> Any:
         sea=args.sea_name,
         solver=args.solver,
         partitioner=args.partitioner,
+        sdp_bound=args.sdp_bound,
     )
 
 
@@ -220,6 +226,17 @@ def _run(args: argparse.Namespace) -> int:
     with Progress(sys.stderr, live=live) as progress:
         result = allocate_with(sla, opts, near=near, progress=progress)
     return _report(args, sla, opts, near, result)
+
+
+def _bounds(result: Any) -> tuple[str, ...]:
+    """The solver's bound beside the semidefinite one, when that ran (the gap uses the better)."""
+    sdp = result.details.get("sdp_bound")
+    if sdp is None:
+        return ()
+    own = result.details.get("solver_bound")
+    shown = "-" if own is None else f"{own:.4g}"
+    secs = result.details.get("sdp_seconds", 0.0)
+    return (f"bounds: solver {shown}, semidefinite {sdp:g} ({secs:.2f} s); gap against the larger",)
 
 
 def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: Any) -> int:
@@ -257,7 +274,8 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
         f"solver: {solver}, {result.status} (solver status {result.solver_status}), "
         f"gap {gap}; verified by the checker",
     )
-    text = render_mapping(result.sea, header)
+    bounds = _bounds(result)
+    text = render_mapping(result.sea, (*header, *bounds))
     if not args.quiet:
         if near is not None:
             out(f"repair of {args.near}: {shown}\n")
@@ -279,6 +297,8 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
             f"traffic: {traffic(sla, result.sea)} of {n_df} dataflows between processors; "
             f"max load {max(load.values(), default=0.0):.4g}\n"
         )
+    for line in bounds if not args.quiet else ():
+        out(f"{line}\n")
     out(f"{result.status}: {result.objective} ({what}) = {shown}; {stats}\n")
     if result.message:
         out(f"note: {result.message}\n")

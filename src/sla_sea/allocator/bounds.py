@@ -1,0 +1,94 @@
+"""Bounds known before the exact search: the least conceivable load, the semidefinite traffic bound.
+
+Both are lower bounds on the objective of every mapping the allocator may
+return, so the reported gap is taken against the larger of them and the
+solver's own bound. The semidefinite one (``sdp.py``, ``sdp_solve.py``) runs
+for ``traffic`` when ``sdp_bound`` allows it and the system is small enough for
+SCS to finish within its share of the budget (``docs/allocation.md``).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from sla_sea.allocator.config import AllocationOptions
+from sla_sea.allocator.encoding import model_load
+from sla_sea.allocator.progress import Progress
+from sla_sea.allocator.sdp import instance
+from sla_sea.allocator.sdp_solve import SdpBound, solve_sdp
+from sla_sea.model import Sla
+
+#: ``auto`` runs the semidefinite bound up to this many models: SCS took 0.5 s
+#: at 100 models and 1.3-2.5 s at 200, but 130 s at 400 (shared 2-core machine).
+AUTO_MAX_MODELS = 300
+#: Share of the time limit the semidefinite bound may take (SCS's own limit).
+SDP_SHARE = 0.25
+
+
+def balance_bound(sla: Sla, n_proc: int) -> float:
+    """A bound no solve is needed for: the mean load, or the heaviest model."""
+    each = [model_load(sla, m) for m in sla.model_names]
+    return max(sum(each) / n_proc, max(each, default=0.0))
+
+
+def first_bound(  # noqa: PLR0917 - the run's pieces, handed over once
+    sla: Sla,
+    opts: AllocationOptions,
+    n_proc: int,
+    deadline: float | None,
+    details: dict[str, Any],
+    progress: Progress | None,
+    fresh: bool,
+) -> float | None:
+    """The bound before any solve (``fresh``: not a repair, not ``balance``'s second stage).
+
+    The semidefinite bound's figures go into ``details`` (``sdp_bound``,
+    ``sdp_seconds``, ``sdp_status``); Ctrl-C during it sets ``interrupted``.
+    """
+    if not fresh:
+        return None
+    if opts.objective == "balance":
+        return balance_bound(sla, n_proc)
+    if opts.objective != "traffic" or opts.sdp_bound == "off":
+        return None
+    if progress is not None:
+        progress.update("semidefinite bound")
+    try:
+        got = traffic_bound(sla, opts, n_proc, deadline)
+    except KeyboardInterrupt:
+        details["interrupted"] = True
+        return None
+    if got is None:
+        return None
+    details.update(sdp_bound=got.value, sdp_seconds=got.seconds, sdp_status=got.status)
+    if progress is not None:
+        progress.set_sdp(got.value)
+    return got.value
+
+
+def traffic_bound(
+    sla: Sla, opts: AllocationOptions, processors: int, deadline: float | None
+) -> SdpBound | None:
+    """The semidefinite bound for a ``traffic`` allocation, when ``opts.sdp_bound`` asks for it.
+
+    ``auto``: only under a load bound (without one, all models on one processor
+    cut nothing and the relaxation says little), up to :data:`AUTO_MAX_MODELS`
+    models, and with at least half a second of its share; ``on``: always for
+    ``traffic`` (the load bound defaults to the total load).
+    """
+    mode = opts.sdp_bound
+    if opts.objective != "traffic" or mode == "off":
+        return None
+    auto = mode == "auto"
+    if auto and (opts.load_bound is None or len(sla.models) > AUTO_MAX_MODELS):
+        return None
+    limit = None
+    if deadline is not None:
+        left = deadline - time.perf_counter()
+        limit = min(left / 2, SDP_SHARE * (opts.time_limit or left))
+        if limit < 0.5 and auto:
+            return None
+    total = sum(model_load(sla, m) for m in sla.model_names)
+    bound = opts.load_bound if opts.load_bound is not None else total
+    return solve_sdp(instance(sla, processors, bound), time_limit=limit)
