@@ -75,6 +75,7 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     ([*ALLOC, "--time-limit", "0"], "--time-limit"),
     ([*ALLOC, "--time-limit", "soon"], "--time-limit"),
     ([*ALLOC, "--time-limit", "inf"], "--time-limit"),
+    ([*ALLOC, "--sdp-bound", "maybe"], "--sdp-bound"),
     # sla simulate
     ([*SIM, "--duration", "0"], "--duration"),
     ([*SIM, "--duration", "-1"], "--duration"),

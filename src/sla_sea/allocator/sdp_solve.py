@@ -44,6 +44,18 @@ class SdpBound:
     solver: str = "scs"
 
 
+@dataclass(frozen=True, slots=True)
+class Duals:
+    """The solver's multipliers: ``diag Y = 1``, the load rows, ``Y >= 0`` (``n x n``, or None)."""
+
+    mu: Any
+    lam: Any
+    nonneg: Any
+    status: str
+    #: The solver's own value of the relaxation (traffic units), if it gave one.
+    value: float | None
+
+
 def solve_sdp(
     inst: SdpInstance,
     *,
@@ -56,21 +68,34 @@ def solve_sdp(
     ``time_limit`` caps SCS's own iterations (not cvxpy's compilation).
     """
     start = time.perf_counter()
-    n = len(inst.loads)
-    if n == 0 or inst.processors < 1:
+    if not inst.loads or inst.processors < 1:
         return SdpBound(0.0, 0.0, 0.0, 0.0, "trivial", solver)
+    duals = sdp_duals(inst, time_limit=time_limit, nonneg=nonneg, solver=solver)
+    if duals is None:
+        return None
+    raw = safe_bound(inst, duals.mu, duals.lam, duals.nonneg)
+    secs = time.perf_counter() - start
+    return SdpBound(whole_bound(raw), raw, duals.value, secs, duals.status, solver)
+
+
+def sdp_duals(
+    inst: SdpInstance,
+    *,
+    time_limit: float | None = None,
+    nonneg: bool = True,
+    solver: str = "scs",
+) -> Duals | None:
+    """Solve the relaxation (``Y >= 0`` on every pair when ``nonneg``); its multipliers."""
     cp: Any = require("cvxpy", purpose="the semidefinite bound", extra="allocate")
     np: Any = require("numpy", purpose="the semidefinite bound", extra="allocate")
-    k = inst.processors
+    n, k = len(inst.loads), inst.processors
     w = np.array(inst.weights, dtype=float)
     loads = np.array(inst.loads, dtype=float)
     y = cp.Variable((n, n), symmetric=True)
     diag = cp.diag(y) == 1
     rows = y @ loads <= inst.load_bound
-    cons = [k * y - np.ones((n, n)) >> 0, diag, rows]
     upper = cp.upper_tri(y) >= 0
-    if nonneg:
-        cons.append(upper)
+    cons = [k * y - np.ones((n, n)) >> 0, diag, rows, *([upper] if nonneg else [])]
     prob = cp.Problem(cp.Minimize(cp.sum(cp.multiply(-w / 2, y))), cons)
     kw: dict[str, Any] = {"verbose": False}
     if solver == "scs":
@@ -91,9 +116,5 @@ def solve_sdp(
         # One multiplier per pair i < j: half on each of the two symmetric entries.
         nn[np.triu_indices(n, 1)] = np.asarray(upper.dual_value, dtype=float).ravel() / 2
         nn = nn + nn.T
-    raw = safe_bound(inst, diag.dual_value, rows.dual_value, nn)
-    own = None if prob.value is None else inst.total + float(prob.value)
-    return SdpBound(
-        whole_bound(raw), raw, own, time.perf_counter() - start, str(prob.status), solver
-    )
-
+    value = None if prob.value is None else inst.total + float(prob.value)
+    return Duals(diag.dual_value, rows.dual_value, nn, str(prob.status), value)
