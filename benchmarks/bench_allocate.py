@@ -11,7 +11,11 @@ load bound of 1.2 x the mean load. Prints one Markdown table
 
     python benchmarks/bench_allocate.py [--time-limit 60] [--sizes 100 200 1000]
         [--only rrosace|generated] [--methods default highs scip partitioner cpsat cpsat+part]
-        [--rrosace-methods default highs cpsat+part]
+        [--rrosace-methods default highs cpsat+part] [--objectives traffic balance]
+        [--sdp-bound auto|on|off]
+
+The last column gives the solver's own bound and the semidefinite one
+(``docs/allocation.md``); the gap is against the larger.
 """
 
 from __future__ import annotations
@@ -69,9 +73,11 @@ def row(label: str, method: str, sla: Sla, opts: AllocationOptions) -> None:
     inc_txt = "-"
     if inc is not None:
         inc_txt = f"{traffic(sla, inc)} / {max_load(sla, inc):.4g}"
+    own, sdp = r.details.get("solver_bound"), r.details.get("sdp_bound")
+    bounds = f"{'-' if own is None else f'{own:.4g}'} / {'-' if sdp is None else f'{sdp:g}'}"
     print(
         f"| {label} | {method} | {r.status} | {value} | {gap} | {wall:.1f} | "
-        f"{inc_txt} | {extra} | {ok} |",
+        f"{inc_txt} | {extra} | {ok} | {bounds} |",
         flush=True,
     )
 
@@ -83,9 +89,9 @@ def _fields(opts: AllocationOptions) -> dict[str, object]:
 def header() -> None:
     print(
         "| instance | method | status | value | gap | s | incumbent traffic / load "
-        "| verified mapping | checker |"
+        "| verified mapping | checker | bound: solver / semidefinite |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |", flush=True)
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |", flush=True)
 
 
 def main() -> None:
@@ -95,6 +101,8 @@ def main() -> None:
     ap.add_argument("--only", choices=("rrosace", "generated"))
     ap.add_argument("--methods", nargs="*", default=["partitioner", "highs", "scip", "default"])
     ap.add_argument("--rrosace-methods", nargs="*", default=["default", "highs"])
+    ap.add_argument("--objectives", nargs="*", default=["traffic", "balance"])
+    ap.add_argument("--sdp-bound", choices=("auto", "on", "off"), default="auto")
     args = ap.parse_args()
     from sla_sea.loader import load_sla
 
@@ -115,10 +123,14 @@ def main() -> None:
         k = 16 if n >= 1000 else 8
         sla = generated(n, k)
         total = sum((m.cost or 0) / m.period for m in sla.models)
-        for obj in ("traffic", "balance"):
+        for obj in args.objectives:
             bound = 1.2 * total / k if obj == "traffic" else None
             opts = AllocationOptions(
-                processors=k, objective=obj, load_bound=bound, time_limit=args.time_limit
+                processors=k,
+                objective=obj,
+                load_bound=bound,
+                time_limit=args.time_limit,
+                sdp_bound=args.sdp_bound,
             )
             for method in args.methods:
                 if n >= 1000 and method in ("highs", "scip", "cpsat"):

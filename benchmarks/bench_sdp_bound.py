@@ -1,16 +1,18 @@
-"""Does the semidefinite relaxation of the traffic objective give a useful lower bound?
+"""The semidefinite traffic bound: each solver and relaxation, its time, the gap it gives.
 
-For the generated systems (seed 1) on k processors under the 1.2 x mean load
-bound, solves with Clarabel (through cvxpy) the classic SDP relaxation of
-balanced k-way partitioning: ``Y`` symmetric, ``Y >= 0`` entrywise,
-``diag(Y) = 1``, ``Y`` and ``k Y - J`` positive semidefinite (valid for every
-partition into at most k blocks), and each model's block within the load bound
-(``sum_j load_j Y_ij <= bound``). The bound on the traffic is
-``sum_e (1 - Y_ab)``. It ignores the timing constraints, so it is a bound for
-the allocation too. Prints the bound, its time, and the MILP's LP bound is in
-``bench_allocate.py``'s rows for comparison.
+For the generated systems (seed 1) on 8 processors (16 at 1 000 models) under
+the 1.2 x mean load bound, solves the relaxation of ``sla_sea.allocator.sdp``
+(``Y`` symmetric, ``diag Y = 1``, ``k Y - J`` semidefinite, each model's block
+within the load bound; "strong": also ``Y >= 0`` on every pair) with SCS
+(first-order, ``sla allocate``'s choice) or Clarabel (interior point), both
+through cvxpy. Each row gives the solver's own value, the rigorous bound made
+from its multipliers (``safe_bound``: valid whatever the accuracy), that bound
+rounded up, and the gap it gives against the best verified mapping (the
+partitioner's, computed here with ``--solver none``). The MILP's bound is in
+``bench_allocate.py``'s last column.
 
-    python benchmarks/bench_sdp_bound.py [--sizes 100 200]
+    python benchmarks/bench_sdp_bound.py [--sizes 40 100 200] [--variants scs-strong scs-weak
+        clarabel-weak clarabel-strong] [--time-limit S]
 """
 
 from __future__ import annotations
@@ -18,53 +20,64 @@ from __future__ import annotations
 import argparse
 import time
 
-import cvxpy as cp
-import numpy as np
 from bench_allocate import generated  # type: ignore[import-not-found]
 
+from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.encoding import model_load
+from sla_sea.allocator.sdp import instance, safe_bound, whole_bound
+from sla_sea.allocator.sdp_solve import sdp_duals
+from sla_sea.allocator.solve import allocate_with
+
+VARIANTS = ("scs-strong", "scs-weak", "clarabel-weak", "clarabel-strong")
 
 
-def sdp_bound(
-    sla: object, k: int, ratio: float, *, nonneg: bool = True
-) -> tuple[float, float, str]:
-    models = sla.model_names  # type: ignore[attr-defined]
-    index = {m: i for i, m in enumerate(models)}
-    n = len(models)
-    w = np.zeros((n, n))
-    edges = 0
-    for df in sla.dataflows:  # type: ignore[attr-defined]
-        a, b = index[df.producer], index[df.consumer]
-        if a != b:
-            w[min(a, b), max(a, b)] += 1
-            edges += 1
-    loads = np.array([model_load(sla, m) for m in models])  # type: ignore[arg-type]
-    bound = ratio * loads.sum() / k
-    y = cp.Variable((n, n), symmetric=True)
-    # k Y - J >= 0 implies Y >= 0 (semidefinite); Y >= 0 entrywise is the costly part.
-    cons = [k * y - np.ones((n, n)) >> 0, cp.diag(y) == 1, y @ loads <= bound]
-    if nonneg:
-        cons.append(y >= 0)
-    prob = cp.Problem(cp.Maximize(cp.sum(cp.multiply(w, y))), cons)
-    t = time.perf_counter()
-    prob.solve(solver=cp.CLARABEL)
-    secs = time.perf_counter() - t
-    value = edges - float(prob.value) if prob.value is not None else float("nan")
-    return value, secs, str(prob.status)
+def best_verified(sla: object, k: int, bound: float) -> float | None:
+    """The partitioner's repaired, checker-verified mapping's traffic."""
+    opts = AllocationOptions(
+        processors=k, objective="traffic", load_bound=bound, solver="none", sdp_bound="off"
+    )
+    r = allocate_with(sla, opts)  # type: ignore[arg-type]
+    return r.objective_value
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--sizes", type=int, nargs="*", default=[20, 40, 100])
+    ap.add_argument("--sizes", type=int, nargs="*", default=[40, 100, 200])
+    ap.add_argument("--variants", nargs="*", default=["scs-strong", "scs-weak"], choices=VARIANTS)
+    ap.add_argument("--time-limit", type=float, help="SCS's own time limit")
     args = ap.parse_args()
-    print("| instance | relaxation | SDP traffic bound | s | status |")
-    print("| --- | --- | --- | --- | --- |")
+    print(
+        "| instance | solver | relaxation | solver's value | rigorous bound | rounded | s "
+        "| best verified | gap |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for n in args.sizes:
         k = 16 if n >= 1000 else 8
-        for nonneg in (False, True) if n <= 40 else (False,):
-            value, secs, status = sdp_bound(generated(n, k), k, 1.2, nonneg=nonneg)
-            kind = "with Y >= 0" if nonneg else "without Y >= 0"
-            print(f"| gen{n}x{k} | {kind} | {value:.2f} | {secs:.1f} | {status} |", flush=True)
+        sla = generated(n, k)
+        load = 1.2 * sum(model_load(sla, m) for m in sla.model_names) / k
+        best = best_verified(sla, k, load)
+        inst = instance(sla, k, load)
+        for variant in args.variants:
+            solver, form = variant.split("-")
+            start = time.perf_counter()
+            duals = sdp_duals(
+                inst, time_limit=args.time_limit, nonneg=form == "strong", solver=solver
+            )
+            raw = (
+                float("nan")
+                if duals is None
+                else safe_bound(inst, duals.mu, duals.lam, duals.nonneg)
+            )
+            secs = time.perf_counter() - start
+            own = "-" if duals is None or duals.value is None else f"{duals.value:.2f}"
+            whole = whole_bound(raw) if duals is not None else float("nan")
+            gap = "-" if best is None or duals is None else f"{(best - whole) / best:.1%}"
+            kind = "with Y >= 0" if form == "strong" else "without Y >= 0"
+            print(
+                f"| gen{n}x{k} | {solver} | {kind} | {own} | {raw:.2f} | {whole:g} | {secs:.1f} "
+                f"| {best:g} | {gap} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ from sla_sea.allocator.bounds import traffic_bound
 from sla_sea.allocator.config import ConfigError, parse_options
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.sdp import SdpInstance, instance, safe_bound, whole_bound
-from sla_sea.allocator.sdp_solve import sdp_duals, solve_sdp
+from sla_sea.allocator.sdp_solve import sdp_duals, solve_sdp, violated_triangles
 from sla_sea.allocator.solve import allocate_with
 from sla_sea.cli.allocate import _bounds
 from sla_sea.loader import load_sla
@@ -91,6 +91,12 @@ class TestHandWorked:
         value = safe_bound(CYCLE4, [0.0] * 4, [0.0] * 4)
         assert value == pytest.approx(0.0, abs=1e-6)
 
+    def test_broken_triangle_is_found(self) -> None:
+        """Y_ab = Y_bc = 1, Y_ac = 0 breaks Y_ab + Y_bc - Y_ac <= 1 by 1 (b in the middle)."""
+        y = np.array([[1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]])
+        assert violated_triangles(y, 10).tolist() == [[0, 1, 2]]
+        assert violated_triangles(np.eye(3), 10).tolist() == []
+
     def test_whole_bound_rounds_up_but_not_past_a_whole_number(self) -> None:
         assert whole_bound(1.5) == 2.0
         assert whole_bound(2.0000000001) == 2.0
@@ -125,9 +131,14 @@ def test_any_multipliers_give_a_valid_bound(data: st.DataObject) -> None:
     best = brute_force(inst)
     assume(best is not None)  # no partition within the load bound: nothing to bound
     assert best is not None
-    mu, lam, nn = multipliers(data.draw, len(inst.loads))
+    n = len(inst.loads)
+    mu, lam, nn = multipliers(data.draw, n)
     assert safe_bound(inst, mu, lam, nn) <= best + 1e-9
     assert safe_bound(inst, mu, lam) <= best + 1e-9
+    triple = st.lists(st.integers(0, n - 1), min_size=3, max_size=3, unique=True)
+    rows = data.draw(st.lists(triple, min_size=1, max_size=10))
+    tri = data.draw(st.lists(st.floats(-3.0, 3.0), min_size=len(rows), max_size=len(rows)))
+    assert safe_bound(inst, mu, lam, nn, np.array(rows), tri) <= best + 1e-9
 
 
 @pytest.mark.slow
@@ -142,7 +153,10 @@ def test_scs_duals_and_perturbed_duals_give_valid_bounds(data: st.DataObject) ->
     for nonneg in (True, False):
         duals = sdp_duals(inst, nonneg=nonneg)
         assert duals is not None
-        assert whole_bound(safe_bound(inst, duals.mu, duals.lam, duals.nonneg)) <= best
+        assert whole_bound(duals.bound(inst)) <= best
+        got = solve_sdp(inst, nonneg=nonneg)  # with the triangle rounds
+        assert got is not None
+        assert got.value <= best
         noise = data.draw(st.floats(0.01, 2.0))
         n = len(inst.loads)
         rng = np.random.default_rng(data.draw(st.integers(0, 2**31)))

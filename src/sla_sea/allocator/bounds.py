@@ -22,8 +22,9 @@ from sla_sea.model import Sla
 #: ``auto`` runs the semidefinite bound up to this many models: SCS took 0.5 s
 #: at 100 models and 1.3-2.5 s at 200, but 130 s at 400 (shared 2-core machine).
 AUTO_MAX_MODELS = 300
-#: Share of the time limit the semidefinite bound may take (SCS's own limit).
-SDP_SHARE = 0.25
+#: Share of the time limit the semidefinite bound may take (SCS's own limit):
+#: on ``traffic`` the MILP's own bound barely moves in the rest (docs/allocation.md).
+SDP_SHARE = 1 / 3
 
 
 def balance_bound(sla: Sla, n_proc: int) -> float:

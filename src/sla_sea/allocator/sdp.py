@@ -11,27 +11,31 @@ diagonal) and ``w`` their total, the traffic is
   ``v_1..v_p`` the blocks' indicator vectors, ``p <= k``,
   ``x' Z x = k sum_b (v_b' x)^2 - (sum_b v_b' x)^2 >= 0`` by Cauchy-Schwarz;
 - ``Y l <= B`` (``l`` the models' loads): row ``i`` is the load of ``i``'s block;
-- ``Y >= 0`` entrywise.
+- ``Y >= 0`` entrywise;
+- the triangle inequalities ``Y_ij + Y_jk - Y_ik <= 1`` (``i`` with ``j`` and
+  ``j`` with ``k`` put ``i`` with ``k``), added only where the relaxation's
+  solution breaks them (``sdp_solve.py``).
 
 It ignores the timing constraints, pins, ``--together`` and ``--apart``: every
 mapping the allocator may return is such a partition, so a lower bound on the
 traffic over these ``Y`` bounds the allocation too.
 
 **The bound (weak duality, made safe).** Take any ``mu`` (free, one per model),
-any ``lam >= 0`` (one per model) and any symmetric ``N >= 0`` entrywise. For a
-partition ``Y`` the terms ``mu_i (Y_ii - 1)`` vanish, and ``lam' (Y l - B) <= 0``
-and ``-<N, Y> <= 0``, so
+any ``lam >= 0`` (one per model), any symmetric ``N >= 0`` entrywise and any
+``t >= 0`` (one per triangle row ``T``, written ``<T, Y> <= 1`` with ``T``
+symmetric). For a partition ``Y`` the terms ``mu_i (Y_ii - 1)`` vanish, and
+``lam' (Y l - B)``, ``-<N, Y>`` and ``t_T (<T, Y> - 1)`` are ``<= 0``, so
 
 ``<C, Y> >= <C, Y> + sum_i mu_i (Y_ii - 1) + lam' (Y l - B) - <N, Y>
-= <A, Y> - sum(mu) - B sum(lam)``
++ sum_T t_T (<T, Y> - 1) = <A, Y> - sum(mu) - B sum(lam) - sum(t)``
 
-with ``A = C + Diag(mu) + (lam l' + l lam') / 2 - N`` (symmetric). Write
+with ``A = C + Diag(mu) + (lam l' + l lam') / 2 - N + sum_T t_T T`` (symmetric). Write
 ``Y = (Z + J) / k``: ``<A, Y> = (<A, Z> + 1' A 1) / k``. ``Z`` is positive
 semidefinite with trace ``n (k - 1)`` (its diagonal is ``k - 1``), so
 ``<A, Z> >= lambda_min(A) trace Z = lambda_min(A) n (k - 1)`` (expand ``Z`` in
 the eigenbasis of ``A``). Hence, for EVERY partition within the load bound,
 
-``traffic >= w - sum(mu) - B sum(lam) + (1' A 1 + n (k - 1) lambda_min(A)) / k``.
+``traffic >= w - sum(mu) - B sum(lam) - sum(t) + (1' A 1 + n (k - 1) lambda_min(A)) / k``.
 
 No optimality of the multipliers is assumed: an inexact first-order solution,
 or garbage, still gives a valid bound (only a weaker one). This is the
@@ -40,7 +44,7 @@ or garbage, still gives a valid bound (only a weaker one). This is the
 method of Helmberg and Rendl uses the same identity. When the multipliers are
 the optimal dual, ``A`` is ``k`` times the dual matrix of ``Z ⪰ 0`` and
 ``lambda_min(A) = 0`` up to the solver's accuracy: the bound is the SDP's value.
-:func:`safe_bound` first clips ``lam`` and ``N`` to their signs, and takes off
+:func:`safe_bound` first clips ``lam``, ``N`` and ``t`` to their signs, and takes off
 a margin for the rounding of ``eigvalsh`` (``n eps ||A||``, with room to
 spare). The traffic is a whole number, so the bound may be rounded up.
 
@@ -113,18 +117,21 @@ def instance(sla: Sla, processors: int, load_bound: float) -> SdpInstance:
     )
 
 
-def safe_bound(
+def safe_bound(  # noqa: PLR0917 - one argument per family of multipliers
     inst: SdpInstance,
     mu: Sequence[float] | Any,
     lam: Sequence[float] | Any,
     nonneg: Any = None,
+    triangles: Any = None,
+    tri: Any = None,
 ) -> float:
     """A lower bound on the traffic of every partition within the load bound.
 
-    ``mu`` (diagonal), ``lam`` (load rows) and ``nonneg`` (an ``n x n`` matrix
-    for ``Y >= 0``, or None) may be any numbers: ``lam`` and ``nonneg`` are
-    clipped to their signs and the formula of the module docstring holds for
-    every value. Not rounded up (:func:`whole_bound` does that).
+    ``mu`` (diagonal), ``lam`` (load rows), ``nonneg`` (an ``n x n`` matrix for
+    ``Y >= 0``, or None) and ``tri`` (one per row ``(i, j, k)`` of
+    ``triangles``: ``Y_ij + Y_jk - Y_ik <= 1``) may be any numbers: ``lam``,
+    ``nonneg`` and ``tri`` are clipped to their signs and the formula of the
+    module docstring holds for every value. Not rounded up (:func:`whole_bound`).
     """
     np: Any = require("numpy", purpose="the semidefinite bound", extra="allocate")
     n, k = len(inst.loads), inst.processors
@@ -138,12 +145,21 @@ def safe_bound(
     if nonneg is not None:
         nn = np.nan_to_num(np.asarray(nonneg, dtype=float).reshape(n, n))
         a -= np.maximum((nn + nn.T) / 2, 0.0)
+    t_sum = 0.0
+    if triangles is not None and tri is not None and len(triangles):
+        t = np.maximum(np.nan_to_num(np.asarray(tri, dtype=float).ravel()), 0.0)
+        i, j, m = np.asarray(triangles, dtype=int).T
+        for r, c, sign in ((i, j, 1.0), (j, m, 1.0), (i, m, -1.0)):
+            np.add.at(a, (r, c), sign * t / 2)
+            np.add.at(a, (c, r), sign * t / 2)
+        t_sum = float(t.sum())
     low = float(np.linalg.eigvalsh(a)[0])
     low -= EIG_MARGIN * n * (1.0 + float(np.linalg.norm(a)))
     value = (
         inst.total
         - float(mu_v.sum())
         - inst.load_bound * float(lam_v.sum())
+        - t_sum
         + (float(a.sum()) + n * (k - 1) * low) / k
     )
     return value if math.isfinite(value) else 0.0

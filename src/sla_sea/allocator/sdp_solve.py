@@ -17,7 +17,7 @@ from __future__ import annotations
 import contextlib
 import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from sla_sea.allocator.sdp import SdpInstance, safe_bound, whole_bound
@@ -26,6 +26,12 @@ from sla_sea.optional import require
 #: SCS's stopping tolerances: 1e-3 gave the same rounded bound as 1e-4 on the
 #: generated systems at a third of the time (docs/allocation.md).
 SCS_EPS = 1e-3
+#: Rounds of triangle rows after the first solve, and the rows added per round:
+#: on gen200 x 8 three rounds of 3 000 took the bound from 216 to 244 in 31 s.
+TRIANGLE_ROUNDS = 3
+TRIANGLES_PER_ROUND = 3000
+#: A triangle row counts as broken above this violation.
+TRIANGLE_TOL = 1e-2
 #: cvxpy's names of the solvers that may run the relaxation.
 SOLVERS = {"scs": "SCS", "clarabel": "CLARABEL"}
 
@@ -46,14 +52,24 @@ class SdpBound:
 
 @dataclass(frozen=True, slots=True)
 class Duals:
-    """The solver's multipliers: ``diag Y = 1``, the load rows, ``Y >= 0`` (``n x n``, or None)."""
+    """The solver's multipliers: ``diag Y = 1``, the load rows, ``Y >= 0``, the triangles."""
 
     mu: Any
     lam: Any
+    #: ``n x n`` (None without ``Y >= 0``).
     nonneg: Any
+    #: The triangle rows ``(i, j, k)`` solved with, and their multipliers.
+    triangles: Any
+    tri: Any
     status: str
     #: The solver's own value of the relaxation (traffic units), if it gave one.
     value: float | None
+    #: The solver's ``Y`` (to find the triangle rows it breaks).
+    y: Any
+
+    def bound(self, inst: SdpInstance) -> float:
+        """The rigorous bound of these multipliers (``sdp.safe_bound``)."""
+        return safe_bound(inst, self.mu, self.lam, self.nonneg, self.triangles, self.tri)
 
 
 def solve_sdp(
@@ -62,20 +78,72 @@ def solve_sdp(
     time_limit: float | None = None,
     nonneg: bool = True,
     solver: str = "scs",
+    rounds: int = TRIANGLE_ROUNDS,
 ) -> SdpBound | None:
-    """The bound, or None when the solver gave no multipliers (failure, no time).
+    """The best bound of up to ``1 + rounds`` solves, or None when none gave multipliers.
 
-    ``time_limit`` caps SCS's own iterations (not cvxpy's compilation).
+    Each round adds the triangle rows the last solution breaks most (at most
+    :data:`TRIANGLES_PER_ROUND`); a round starts only when what is left of
+    ``time_limit`` is at least the last round's time (SCS's own limit caps it,
+    and the best bound so far is kept, so a round cut short costs nothing).
     """
     start = time.perf_counter()
     if not inst.loads or inst.processors < 1:
         return SdpBound(0.0, 0.0, 0.0, 0.0, "trivial", solver)
-    duals = sdp_duals(inst, time_limit=time_limit, nonneg=nonneg, solver=solver)
-    if duals is None:
-        return None
-    raw = safe_bound(inst, duals.mu, duals.lam, duals.nonneg)
-    secs = time.perf_counter() - start
-    return SdpBound(whole_bound(raw), raw, duals.value, secs, duals.status, solver)
+    best: SdpBound | None = None
+    triangles: Any = None
+    for _ in range(rounds + 1):
+        began = time.perf_counter()
+        left = None if time_limit is None else time_limit - (began - start)
+        if left is not None and left <= 0.1:
+            break
+        duals = sdp_duals(
+            inst, time_limit=left, nonneg=nonneg, solver=solver, triangles=triangles
+        )
+        if duals is None:
+            break
+        raw = duals.bound(inst)
+        if best is None or raw > best.raw:
+            secs = time.perf_counter() - start
+            best = SdpBound(whole_bound(raw), raw, duals.value, secs, duals.status, solver)
+        took = time.perf_counter() - began
+        more = violated_triangles(duals.y, TRIANGLES_PER_ROUND)
+        if not len(more) or (left is not None and left - took < took):
+            break
+        triangles = more if triangles is None else _stack(triangles, more)
+    if best is not None:
+        best = replace(best, seconds=time.perf_counter() - start)
+    return best
+
+
+def _stack(a: Any, b: Any) -> Any:
+    np: Any = require("numpy", purpose="the semidefinite bound", extra="allocate")
+    return np.vstack([a, b])
+
+
+def violated_triangles(y: Any, limit: int) -> Any:
+    """Up to ``limit`` rows ``(i, j, k)``, ``i < k``, breaking ``Y_ij + Y_jk - Y_ik <= 1``."""
+    np: Any = require("numpy", purpose="the semidefinite bound", extra="allocate")
+    if y is None:
+        return np.zeros((0, 3), dtype=int)
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    found: list[Any] = []
+    scores: list[Any] = []
+    upper = np.triu(np.ones((n, n), dtype=bool), 1)
+    for j in range(n):
+        # Row i, column k: Y_ij + Y_jk - Y_ik - 1, over i < k, both other than j.
+        v = y[:, j][:, None] + y[j, :][None, :] - y - 1.0
+        mask = upper & (v > TRIANGLE_TOL)
+        mask[j, :] = False
+        mask[:, j] = False
+        i, k = np.nonzero(mask)
+        found.append(np.stack([i, np.full(len(i), j), k], axis=1))
+        scores.append(v[i, k])
+    rows, score = np.vstack(found), np.concatenate(scores)
+    # Worst first; ties by index, so that the same Y gives the same rows.
+    order = np.lexsort((rows[:, 2], rows[:, 1], rows[:, 0], -score))[:limit]
+    return rows[order]
 
 
 def sdp_duals(
@@ -84,6 +152,7 @@ def sdp_duals(
     time_limit: float | None = None,
     nonneg: bool = True,
     solver: str = "scs",
+    triangles: Any = None,
 ) -> Duals | None:
     """Solve the relaxation (``Y >= 0`` on every pair when ``nonneg``); its multipliers."""
     cp: Any = require("cvxpy", purpose="the semidefinite bound", extra="allocate")
@@ -96,6 +165,11 @@ def sdp_duals(
     rows = y @ loads <= inst.load_bound
     upper = cp.upper_tri(y) >= 0
     cons = [k * y - np.ones((n, n)) >> 0, diag, rows, *([upper] if nonneg else [])]
+    tri = None
+    if triangles is not None and len(triangles):
+        i, j, m = np.asarray(triangles, dtype=int).T
+        tri = y[i, j] + y[j, m] - y[i, m] <= 1
+        cons.append(tri)
     prob = cp.Problem(cp.Minimize(cp.sum(cp.multiply(-w / 2, y))), cons)
     kw: dict[str, Any] = {"verbose": False}
     if solver == "scs":
@@ -117,4 +191,7 @@ def sdp_duals(
         nn[np.triu_indices(n, 1)] = np.asarray(upper.dual_value, dtype=float).ravel() / 2
         nn = nn + nn.T
     value = None if prob.value is None else inst.total + float(prob.value)
-    return Duals(diag.dual_value, rows.dual_value, nn, str(prob.status), value)
+    t = None if tri is None else tri.dual_value
+    return Duals(
+        diag.dual_value, rows.dual_value, nn, triangles, t, str(prob.status), value, y.value
+    )
