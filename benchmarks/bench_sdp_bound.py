@@ -18,17 +18,19 @@ partitioner's, computed here with ``--solver none``). The MILP's bound is in
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 from bench_allocate import generated  # type: ignore[import-not-found]
 
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.encoding import model_load
-from sla_sea.allocator.sdp import instance, safe_bound, whole_bound
-from sla_sea.allocator.sdp_solve import sdp_duals
+from sla_sea.allocator.sdp import SdpInstance, instance, safe_bound, whole_bound
+from sla_sea.allocator.sdp_solve import sdp_duals, solve_sdp
 from sla_sea.allocator.solve import allocate_with
 
-VARIANTS = ("scs-strong", "scs-weak", "clarabel-weak", "clarabel-strong")
+#: ``scs-triangles``: what ``sla allocate`` runs (strong form, then triangle rounds).
+VARIANTS = ("scs-triangles", "scs-strong", "scs-weak", "clarabel-weak", "clarabel-strong")
 
 
 def best_verified(sla: object, k: int, bound: float) -> float | None:
@@ -40,11 +42,35 @@ def best_verified(sla: object, k: int, bound: float) -> float | None:
     return r.objective_value
 
 
+KINDS = {
+    "strong": "with Y >= 0",
+    "weak": "without Y >= 0",
+    "triangles": "with Y >= 0, then triangle rounds",
+}
+
+
+def _solve(inst: SdpInstance, solver: str, form: str, limit: float) -> tuple[str, float]:
+    """``(the solver's own value, the rigorous bound)`` of one variant (NaN: no answer)."""
+    if form == "triangles":
+        got = solve_sdp(inst, time_limit=limit)
+        if got is None:
+            return "-", float("nan")
+        return ("-" if got.solver_value is None else f"{got.solver_value:.2f}"), got.raw
+    cap = limit if solver == "scs" else None
+    duals = sdp_duals(inst, time_limit=cap, nonneg=form == "strong", solver=solver)
+    if duals is None:
+        return "-", float("nan")
+    own = "-" if duals.value is None else f"{duals.value:.2f}"
+    return own, safe_bound(inst, duals.mu, duals.lam, duals.nonneg)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", type=int, nargs="*", default=[40, 100, 200])
-    ap.add_argument("--variants", nargs="*", default=["scs-strong", "scs-weak"], choices=VARIANTS)
-    ap.add_argument("--time-limit", type=float, help="SCS's own time limit")
+    ap.add_argument("--variants", nargs="*", default=list(VARIANTS[:3]), choices=VARIANTS)
+    ap.add_argument(
+        "--time-limit", type=float, default=20.0, help="SCS's limit (default: a third of 60 s)"
+    )
     args = ap.parse_args()
     print(
         "| instance | solver | relaxation | solver's value | rigorous bound | rounded | s "
@@ -60,19 +86,11 @@ def main() -> None:
         for variant in args.variants:
             solver, form = variant.split("-")
             start = time.perf_counter()
-            duals = sdp_duals(
-                inst, time_limit=args.time_limit, nonneg=form == "strong", solver=solver
-            )
-            raw = (
-                float("nan")
-                if duals is None
-                else safe_bound(inst, duals.mu, duals.lam, duals.nonneg)
-            )
+            own, raw = _solve(inst, solver, form, args.time_limit)
             secs = time.perf_counter() - start
-            own = "-" if duals is None or duals.value is None else f"{duals.value:.2f}"
-            whole = whole_bound(raw) if duals is not None else float("nan")
-            gap = "-" if best is None or duals is None else f"{(best - whole) / best:.1%}"
-            kind = "with Y >= 0" if form == "strong" else "without Y >= 0"
+            whole = float("nan") if math.isnan(raw) else whole_bound(raw)
+            gap = "-" if best is None or math.isnan(whole) else f"{(best - whole) / best:.1%}"
+            kind = KINDS[form]
             print(
                 f"| gen{n}x{k} | {solver} | {kind} | {own} | {raw:.2f} | {whole:g} | {secs:.1f} "
                 f"| {best:g} | {gap} |",

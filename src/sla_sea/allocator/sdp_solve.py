@@ -8,8 +8,9 @@ Clarabel (an interior-point method) is reachable for comparison
 (``benchmarks/bench_sdp_bound.py``): it is exact to its tolerance but took
 minutes where SCS takes about a second (``docs/allocation.md``).
 
-Deterministic: SCS runs single-threaded with fixed settings, so the same
-system gives the same bound.
+Deterministic: SCS runs with fixed settings and the triangle rows are chosen
+worst first (ties by index), so the same system gives the same bound, unless
+the time limit stops SCS at a different point (the bound stays valid).
 """
 
 from __future__ import annotations
