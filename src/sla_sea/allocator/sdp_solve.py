@@ -181,7 +181,8 @@ def sdp_duals(
         with warnings.catch_warnings(), contextlib.suppress(cp.error.SolverError):
             warnings.simplefilter("ignore")
             prob.solve(solver=SOLVERS[solver], **kw)
-    except (ValueError, ArithmeticError):
+    except (ValueError, ArithmeticError, MemoryError):
+        # No bound is no error: the solver's own bound still stands.
         return None
     if diag.dual_value is None or rows.dual_value is None:
         return None
