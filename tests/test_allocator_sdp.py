@@ -20,13 +20,14 @@ from hypothesis import strategies as st
 
 from sla_sea.allocator import AllocationOptions, AllocationResult
 from sla_sea.allocator.bounds import traffic_bound
-from sla_sea.allocator.config import ConfigError, parse_options
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.sdp import SdpInstance, instance, safe_bound, whole_bound
 from sla_sea.allocator.sdp_solve import sdp_duals, solve_sdp, violated_triangles
 from sla_sea.allocator.solve import allocate_with
 from sla_sea.cli.allocate import _bounds
+from sla_sea.diagnostics import LoadError
 from sla_sea.loader import load_sla
+from sla_sea.loading.allocation_file import load_options_text
 
 ROOT = FsPath(__file__).resolve().parent.parent
 RR = ROOT / "examples/rrosace/model.yaml"
@@ -202,9 +203,15 @@ class TestInAllocate:
 
 
 def test_options_file_refuses_a_bad_mode() -> None:
-    with pytest.raises(ConfigError, match="sdp_bound"):
-        parse_options({"sdp_bound": "maybe"})
-    assert parse_options({"sdp_bound": "off"}).sdp_bound == "off"
+    """`maybe` is no mode (E106 at 1:12); `off` and `on`, YAML 1.1 booleans, are the modes."""
+    with pytest.raises(LoadError) as info:
+        load_options_text("sdp_bound: maybe\n", "allocation.yaml")
+    (d,) = info.value.diagnostics
+    assert d.span is not None
+    assert (d.code, d.span.line, d.span.column) == ("E106", 1, 12)
+    assert load_options_text("sdp_bound: off\n").sdp_bound == "off"
+    assert load_options_text("sdp_bound: on\n").sdp_bound == "on"
+    assert load_options_text("sdp_bound: auto\n").sdp_bound == "auto"
 
 
 def test_progress_line_shows_the_semidefinite_bound() -> None:

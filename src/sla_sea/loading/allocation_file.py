@@ -21,6 +21,7 @@ from sla_sea.allocator.config import (
     CONFIG_KEYS,
     OBJECTIVES,
     PARTITIONER_NAMES,
+    SDP_MODES,
     SOLVER_NAMES,
     TIMESTEP_RULES,
     AllocationOptions,
@@ -50,6 +51,7 @@ _CHOICES: Final = {
     "timestep_rule": TIMESTEP_RULES,
     "solver": SOLVER_NAMES,
     "partitioner": PARTITIONER_NAMES,
+    "sdp_bound": SDP_MODES,
 }
 #: Quoted words that mean a boolean (`'yes'` is a string, `yes` is true in YAML 1.1).
 _TRUE_FALSE: Final = {
@@ -103,6 +105,11 @@ class OptionsReader(Reader):
     # -- scalars ------------------------------------------------------------
 
     def _choice(self, key: str, node: YNode) -> str | None:
+        if key == "sdp_bound" and isinstance(node, YScalar) and node.tag == "bool":
+            # `sdp_bound: off` is YAML 1.1's false: the word written is the mode meant.
+            word = node.text.lower()
+            if word in SDP_MODES:
+                return word
         return self.choice(node, f"`{key}`", _CHOICES[key])
 
     def _name(self, key: str, node: YNode) -> str | None:
