@@ -1,4 +1,4 @@
-"""Wall time of the in-process executor and the mosaik engine (issue 8).
+"""Wall time of the in-process executor and the mosaik engine.
 
 Prints, for R-ROSACE scenario 1 (100 s logical) on three mappings and for a
 generated system of 100 models on 8 processors: the wall time of each engine,

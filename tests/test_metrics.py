@@ -1,4 +1,4 @@
-"""Step-response metrics (``rosace-spec.md`` section 6) on synthetic records."""
+"""Step-response metrics (the R-ROSACE specification's requirements) on synthetic records."""
 
 from __future__ import annotations
 

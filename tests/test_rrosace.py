@@ -1,8 +1,8 @@
 """The R-ROSACE case study: the paper's verdicts, its figures, and the executor.
 
 Expected verdicts come from the paper (Section VII-C, Figs. 12-16) and
-``formalism.md`` section 7; the scenario 1 figures are those measured with the
-public C implementation (``rosace-spec.md`` section 6).
+``docs/semantics.md`` section 7; the scenario 1 figures are those measured with the
+public C implementation of ROSACE (the R-ROSACE specification, "the spec", section 6).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ SENSORS = ("h", "vz", "va", "q", "az")
 
 
 class TestSla:
-    """The SLA file follows rosace-spec.md section 4."""
+    """The SLA file follows the spec's section 4 (summarised in docs/rrosace.md)."""
 
     def test_models_and_periods(self) -> None:
         """15 models with the spec's periods (h filter at 20 ms, other filters at 10 ms)."""

@@ -1,4 +1,7 @@
-"""The R-ROSACE model implementations reproduce the figures of ``shared/rosace-spec.md``.
+"""The R-ROSACE models reproduce the figures of the R-ROSACE specification ("the spec").
+
+The spec gives the ROSACE equations and the figures measured with the public C
+implementation of ROSACE; ``docs/rrosace.md`` summarises the case study.
 
 The models run here under a plain synchronous loop, the one of S1's example
 (spec section 4, "Execution order inside one 5 ms base step"): every 5 ms base

@@ -1,7 +1,7 @@
-"""Hand-worked answers for the read rule, latencies and coincidence (formalism 4-6).
+"""Hand-worked answers for the read rule, latencies and coincidence (docs/semantics.md sections 4-6).
 
 Every expected value below is worked out by hand in the test's docstring from
-``formalism.md`` section 4: a consumer at ``t`` reads the latest producer
+``docs/semantics.md`` section 4: a consumer at ``t`` reads the latest producer
 instance ``t_m`` with ``t_m <= t`` (same processor, producer earlier), ``t_m < t``
 (same processor, producer later or itself), or ``t_m + ts_A <= t`` (producer on
 another processor ``A``).
