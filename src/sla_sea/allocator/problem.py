@@ -25,6 +25,7 @@ from sla_sea.allocator.encoding import (
 )
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.objective import add_objective, add_repair_objective, needed_pairs
+from sla_sea.allocator.pairs import add_pair_families, applies
 from sla_sea.model import Constraint, Dataflow, Processor, Sea, Sla, default_timestep
 
 
@@ -145,6 +146,8 @@ def build_problem(
     fam.add_same(b, same_pairs)
     fam.add_order(b, order_pairs)
     fam.add_delays(b, relevant)
+    if applies(b, feasibility, near):
+        add_pair_families(b)
 
     problem = AllocationProblem(
         sla, opts, processors, cands, b.milp, b.x, b.z, b.order, b.indicator, encodings, near
