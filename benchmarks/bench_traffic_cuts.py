@@ -1,13 +1,15 @@
 """The ``traffic`` bound with and without the pair families (``allocator/pairs.py``).
 
-For each variant (which families ``build_problem`` adds) and instance (the
-generated systems of ``benchmarks/generate.py``, seed 1, 8 processors, load
-bound 1.2 x the mean), prints: the MILP's size, its linear relaxation's bound,
-HiGHS's dual bound after the root node (``mip_max_nodes = 1``; HiGHS called
-directly), and with ``--full`` the default path of ``sla allocate`` (KaHIP's
-incumbent, then HiGHS through cvxpy) within the time limit: its verified value,
-final bound and gap. Variants: ``base`` (no pair rows), ``stars``,
-``triangles``, ``both``.
+For each variant and instance (the generated systems of
+``benchmarks/generate.py``, seed 1, 8 processors, load bound 1.2 x the mean),
+prints: the MILP's size, its linear relaxation's bound, HiGHS's dual bound
+after the root node (``mip_max_nodes = 1``; HiGHS called directly), and with
+``--full`` the default path of ``sla allocate`` (KaHIP's incumbent, then HiGHS
+through cvxpy) within the time limit: its verified value, final bound and gap.
+Variants: which pair families the MILP gets (``base``: none, ``stars``,
+``triangles``, ``both``; forced on whatever the size), and ``pair-lp``: the
+default (no rows in the MILP at these sizes, the pair LP's bound of
+``pairs_bound.py`` beside the solver's); only ``pair-lp`` uses that bound.
 
     python benchmarks/bench_traffic_cuts.py [--sizes 100 200] [--variants base both]
         [--root-limit 60] [--full] [--time-limit 60]
@@ -24,7 +26,7 @@ from typing import Any
 import highspy
 import numpy as np
 
-from sla_sea.allocator import pairs
+from sla_sea.allocator import pairs, pairs_bound, solve
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.encoding import model_load
 from sla_sea.allocator.milp import Milp
@@ -35,12 +37,15 @@ from sla_sea.checker import check
 ROOT = FsPath(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-VARIANTS = {
-    "base": (),
-    "stars": ("stars",),
-    "triangles": ("triangles",),
-    "both": ("triangles", "stars"),
+#: variant -> (families in the MILP, forced on at every size)
+VARIANTS: dict[str, tuple[tuple[str, ...], bool]] = {
+    "base": ((), True),
+    "stars": (("stars",), True),
+    "triangles": (("triangles",), True),
+    "both": (("triangles", "stars"), True),
+    "pair-lp": (("triangles", "stars"), False),
 }
+DEFAULT_MAX = pairs.MILP_MAX_MODELS
 
 
 def highs_model(milp: Milp, relax: bool) -> Any:
@@ -67,10 +72,13 @@ def highs_model(milp: Milp, relax: bool) -> Any:
     return h
 
 
-def lp_bound(milp: Milp) -> tuple[float, float]:
+def lp_bound(milp: Milp, limit: float) -> tuple[float, float]:
     start = time.perf_counter()
     h = highs_model(milp, relax=True)
+    h.setOptionValue("time_limit", limit)
     h.run()
+    if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+        return float("nan"), time.perf_counter() - start
     return h.getInfo().objective_function_value + milp.constant, time.perf_counter() - start
 
 
@@ -110,11 +118,18 @@ def main() -> None:
         sla, opts = instance(n)
         procs = tuple(f"lp{i + 1}" for i in range(8))
         for variant in args.variants:
-            pairs.FAMILIES = VARIANTS[variant]
+            pairs.FAMILIES, forced = VARIANTS[variant]
+            pairs.MILP_MAX_MODELS = 10**9 if forced else DEFAULT_MAX
+            solve.pair_bound = (lambda *a: None) if forced else pairs_bound.pair_bound  # type: ignore[assignment]
             milp = build_problem(sla, opts, procs).milp
-            lp, lp_s = lp_bound(milp)
+            if not forced:
+                start = time.perf_counter()
+                lp = pairs_bound.pair_bound(sla, opts, None) or float("nan")
+                lp_s = time.perf_counter() - start
+            else:
+                lp, lp_s = lp_bound(milp, args.root_limit)
             root, root_s = (float("nan"), 0.0)
-            if not args.no_root:
+            if not args.no_root and forced:
                 root, root_s = root_bound(milp, args.root_limit)
             full = "- | - | - | -"
             if args.full:

@@ -3,11 +3,12 @@
 Laws:
 - validity: every placement that respects the load bound satisfies every
   triangle and star row, with each ``same`` variable at its exact indicator
-  (brute force over all placements of small random systems);
-- strength: on a hand-worked path of three models the rows raise the linear
-  relaxation's traffic bound from 1/2 to the optimum, 1;
-- the allocator still finds the brute-force optimum with them, on every solver
-  path (slow).
+  (brute force over all placements of small random systems); the pair LP's
+  bound never exceeds the least traffic of those placements;
+- strength: on a hand-worked path of three models the rows raise the MILP's
+  linear relaxation bound from 1/2 to the optimum, 1, and the pair LP gives 1;
+- with the rows in the MILP (forced on: they are off by default), the allocator
+  still finds the brute-force optimum, on every solver path (slow).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ pytest.importorskip("cvxpy")
 from sla_sea.allocator import allocate, pairs
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.milp import Milp
+from sla_sea.allocator.pairs_bound import pair_bound
 from sla_sea.allocator.problem import build_problem
 from sla_sea.allocator.verify import max_load, traffic
 from tests.property.test_allocator_bruteforce import brute_force, small_slas
@@ -83,7 +85,8 @@ class TestPairFamilies:
         sla, bound, k = case
         opts = AllocationOptions(processors=k, objective="traffic", load_bound=bound)
         procs = opts.processor_names
-        milp = build_problem(sla, opts, procs).milp
+        with mock.patch.object(pairs, "MILP_MAX_MODELS", 100):
+            milp = build_problem(sla, opts, procs).milp
         rows = _pair_rows(milp)
         # One triangle row per path of two dataflows (its middle model, two neighbours).
         nbrs = {m: set() for m in sla.model_names}
@@ -93,17 +96,23 @@ class TestPairFamilies:
         paths2 = sum(len(v) * (len(v) - 1) // 2 for v in nbrs.values())
         assert sum(r[3].startswith("triangle[") for r in rows) == paths2
         loads = {m.name: (m.cost or 0.0) / m.period for m in sla.models}
+        least: int | None = None
         for assign in itertools.product(procs, repeat=len(sla.models)):
             place = dict(zip(sla.model_names, assign, strict=True))
             if any(
                 sum(loads[m] for m in place if place[m] == p) > bound + 1e-9 for p in procs
             ):
                 continue
+            cut = sum(place[d.producer] != place[d.consumer] for d in sla.dataflows)
+            least = cut if least is None else min(least, cut)
             values = _exact_values(milp, place)
             for coeffs, _lo, hi, name in rows:
                 assert hi is not None
                 lhs = sum(c * values[v] for v, c in coeffs.items())
                 assert lhs <= hi + 1e-9, (name, place)
+        lp = pair_bound(sla, opts, None)
+        if least is not None and lp is not None:
+            assert lp <= least
 
     def test_the_rows_raise_a_hand_worked_bound(self) -> None:
         """Path a -> b -> c, loads 0.5 each, bound 1, two processors: LP 1/2 becomes 1.
@@ -127,12 +136,16 @@ class TestPairFamilies:
         opts = AllocationOptions(processors=2, objective="traffic", load_bound=1.0)
 
         def bound(families: tuple[str, ...]) -> float:
-            with mock.patch.object(pairs, "FAMILIES", families):
+            with (
+                mock.patch.object(pairs, "FAMILIES", families),
+                mock.patch.object(pairs, "MILP_MAX_MODELS", 100),
+            ):
                 milp = build_problem(sla, opts, opts.processor_names).milp
             return _traffic_lp(milp, scipy_optimize)
 
         assert bound(()) == pytest.approx(0.5)
         assert bound(("triangles", "stars")) == pytest.approx(1.0)
+        assert pair_bound(sla, opts, None) == 1
         found = allocate(sla, 2, objective="traffic", load_bound=1.0, explain=False)
         assert found.objective_value == 1
 
@@ -152,10 +165,11 @@ class TestPairFamilies:
         if path[0] == "scip":
             pytest.importorskip("pyscipopt")
         valid = [s for s in brute_force(sla, 2) if max_load(sla, s) <= bound + 1e-9]
-        result = allocate(
-            sla, 2, objective="traffic", load_bound=bound, explain=False,
-            solver=path[0], partitioner=path[1],
-        )
+        with mock.patch.object(pairs, "MILP_MAX_MODELS", 100):
+            result = allocate(
+                sla, 2, objective="traffic", load_bound=bound, explain=False,
+                solver=path[0], partitioner=path[1],
+            )
         if not valid:
             assert result.status == "infeasible"
             return

@@ -21,6 +21,7 @@ from sla_sea.allocator.explain import explain as explain_conflict
 from sla_sea.allocator.explain import phrase
 from sla_sea.allocator.incumbent import Incumbent
 from sla_sea.allocator.loop import SearchLoop
+from sla_sea.allocator.pairs_bound import pair_bound
 from sla_sea.allocator.problem import (
     AllocationError,
     build_problem,
@@ -185,6 +186,7 @@ def _allocate_once(
     loop.best, loop.start, more = warm_start(sla, problem, inc, deadline, solver)
     details.update(more)
     loop.interrupted = bool(details.get("interrupted"))
+    loop.bound = pair_bound(sla, opts, deadline) if near is None and seed is None else None
     if near is None and opts.objective == "balance":
         loop.bound = _balance_bound(sla, len(processors))
     if progress is not None:
