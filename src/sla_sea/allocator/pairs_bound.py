@@ -35,6 +35,10 @@ from sla_sea.allocator.pairs import add_stars, add_triangles, neighbours, two_pa
 from sla_sea.model import Sla
 from sla_sea.optional import require
 
+#: Above this many paths of two dataflows the bound is skipped: gen1000 (29 277)
+#: did not finish its first LP within its share (33 s in all, against 15 s without
+#: it), gen200 (5 527) solves it in 1-9 s (shared 2-core machine).
+MAX_PATHS = 12_000
 #: Share of the time limit the bound may take (HiGHS's own limit).
 SHARE = 0.25
 #: Rounding slack: an LP optimum within this of a whole number counts as it.
@@ -99,8 +103,10 @@ def pair_bound(sla: Sla, opts: AllocationOptions, deadline: float | None) -> flo
         left = deadline - time.perf_counter()
         stop = time.perf_counter() + min(left / 2, SHARE * (opts.time_limit or left))
     adj = neighbours(sla)
-    lp = PairLp(sla, opts.load_bound)
     triples = two_paths(adj)
+    if len(triples) > MAX_PATHS:
+        return None
+    lp = PairLp(sla, opts.load_bound)
     have = set(triples)
     lp.add(triples)
     solver = Solver()
