@@ -9,18 +9,18 @@ variables), as the partitioning literature does (Chopra and Rao, "The
 partition problem", 1993; Ferreira, Martin, de Souza, Weismantel and Wolsey,
 node-capacitated graph partitioning, 1998):
 
-* ``add_pair_triangles``: transitivity on every path ``i - j - k`` of the
+* ``add_triangles``: transitivity on every path ``i - j - k`` of the
   dataflow graph;
-* ``add_pair_stars``: the load bound seen from one model (its processor-mates
-  fit in what it leaves).
+* ``add_stars``: the load bound seen from one model (its processor-mates fit
+  in what it leaves).
 
 Together they put the uniform point out of reach (``same = 1`` on two
 dataflows forces the pair two apart into the star). Each is valid for every
 feasible mapping, with ``same`` set to the exact indicator
 (``tests/property/test_allocator_pairs.py`` checks that against brute force).
-In the MILP they make the root LP too slow beyond small systems
-(``MILP_MAX_MODELS``); alone, in the space of pairs, they give the
-``traffic`` bound of ``pairbound.py`` (``docs/allocation.md``).
+In the MILP (``add_pair_families``) they make HiGHS's root LP far too slow, so
+they are off there by default (``MILP_MAX_MODELS``); alone, over the pairs,
+they give the ``traffic`` bound of ``pairs_bound.py`` (``docs/allocation.md``).
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ PairExpr = Callable[[Pair], Mapping[int, float]]
 
 
 def applies(b: Rows, feasibility: bool, near: object) -> bool:
-    """The MILP gets the rows for ``traffic`` under a load bound on small systems only."""
+    """The MILP gets the rows for ``traffic`` under a load bound, up to ``MILP_MAX_MODELS``."""
     return (
         not feasibility
         and near is None

@@ -11,11 +11,12 @@ the allocation too. Traffic is a whole number, so the bound is rounded up.
 Then rounds of separation: the triangles ``i - j - k`` with ``i - j`` a
 dataflow and ``k`` two dataflows from ``j`` (pairs up to three apart) that the
 last optimum violates are added, with their new pairs (the stars grow with
-them), and the LP solved again, until none is violated or the time is up.
+them), and the LP solved again, until none is violated, a round gains less
+than ``GAIN``, or the time is up.
 Every round's optimum is a bound (its rows are valid), and they only rise.
 
 It is the MILP's own relaxation with the placement variables projected out,
-and much smaller: on the generated systems its first round solves in 0.5-3 s
+and much smaller: on the generated systems its first round solves in 0.2-9 s
 where the MILP with the same rows needs minutes for its root LP
 (``docs/allocation.md``). HiGHS's interior-point method, called directly.
 """
@@ -41,7 +42,8 @@ from sla_sea.optional import require
 MAX_PATHS = 12_000
 #: Share of the time limit the bound may take (HiGHS's own limit).
 SHARE = 0.25
-#: Rounding slack: an LP optimum within this of a whole number counts as it.
+#: Rounding slack: an LP optimum within this of a whole number counts as it (far
+#: above the interior point's tolerance, 1e-8 relative, so the rounding stays valid).
 EPS = 1e-3
 #: A triangle is separated when violated by more than this.
 VIOLATION = 1e-3
@@ -53,8 +55,6 @@ GAIN = 0.5
 ROUNDS = 8
 #: Crossover after the interior point (a vertex is not needed).
 CROSSOVER = "off"
-#: The method of the later solves.
-SECOND = "ipm"
 
 Triple = tuple[str, str, str]
 
@@ -164,7 +164,8 @@ def violated(
 
 
 class Solver:
-    """One HiGHS model, grown between solves: interior point first, then warm dual simplex."""
+    """One HiGHS model, grown between solves (interior point each time: warm dual simplex
+    was slower here, 12 s against 4.5 s for gen100's second round)."""
 
     def __init__(self) -> None:
         self.highspy = require("highspy", purpose="the allocator")
@@ -211,8 +212,6 @@ class Solver:
                 np.array(starts, dtype=np.int32), np.array(index, dtype=np.int32),
                 np.array(value),
             )
-        if self.rows:
-            h.setOptionValue("solver", SECOND)
         self.cols, self.rows = n, len(milp.rows)
         h.run()
         if h.getModelStatus() != self.highspy.HighsModelStatus.kOptimal:
