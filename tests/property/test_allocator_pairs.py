@@ -27,7 +27,8 @@ pytest.importorskip("cvxpy")
 from sla_sea.allocator import allocate, pairs
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.milp import Milp
-from sla_sea.allocator.pairs_bound import pair_bound
+from sla_sea.allocator.pairs import neighbours, two_paths
+from sla_sea.allocator.pairs_bound import PairLp, Solver, pair_bound
 from sla_sea.allocator.problem import build_problem
 from sla_sea.allocator.verify import max_load, traffic
 from tests.property.test_allocator_bruteforce import brute_force, small_slas
@@ -147,6 +148,39 @@ class TestPairFamilies:
         assert bound(("triangles", "stars")) == pytest.approx(1.0)
         assert pair_bound(sla, opts, None) == 1
         found = allocate(sla, 2, objective="traffic", load_bound=1.0, explain=False)
+        assert found.objective_value == 1
+
+    def test_triangles_let_the_stars_see_two_dataflows_away(self) -> None:
+        """Path a - b - c - d - e, loads 0.2, bound 0.6 (three models a processor): 0 becomes 1.
+
+        Stars over the dataflows alone never bind (each model has at most two
+        neighbours, and ``0.2 * 2 <= 0.6 - 0.2``): every ``same`` at 1 is
+        feasible, bound 0. The triangles of ``a-b-c``, ``b-c-d``, ``c-d-e`` then
+        force ``same[a,c] >= same[a,b] + same[b,c] - 1`` (and so for ``b,d`` and
+        ``c,e``), which the star of ``c`` counts:
+        ``same[b,c] + same[c,d] + same[a,c] + same[c,e] <= 2``. With
+        ``same[a,b] = same[d,e] = s`` and ``same[b,c] = same[c,d] = t``, the star
+        gives ``2t + 2 max(0, s + t - 1) <= 2``, so at most ``2s + 2t <= 3``
+        dataflows are local (``s = 1``, ``t = 1/2``): bound 1, the optimum
+        (``a, b, c`` on one processor, ``d, e`` on the other).
+        """
+        names = "abcde"
+        models = tuple(
+            Model(m, 10, 0, (Port("i"),) if m != "a" else (), (Port("o"),), cost=2.0)
+            for m in names
+        )
+        dfs = tuple(Dataflow(p, "o", c, "i") for p, c in itertools.pairwise(names))
+        sla = Sla("path5", "ms", models, dfs, ())
+        stars_only = PairLp(sla, 0.6)
+        got = Solver().solve(stars_only.milp, None)
+        assert got is not None and got[0] == pytest.approx(0.0, abs=1e-6)
+        both = PairLp(sla, 0.6)
+        both.add(two_paths(neighbours(sla)))
+        got = Solver().solve(both.milp, None)
+        assert got is not None and got[0] == pytest.approx(1.0, abs=1e-6)
+        opts = AllocationOptions(processors=2, objective="traffic", load_bound=0.6)
+        assert pair_bound(sla, opts, None) == 1
+        found = allocate(sla, 2, objective="traffic", load_bound=0.6, explain=False)
         assert found.objective_value == 1
 
     @pytest.mark.slow
