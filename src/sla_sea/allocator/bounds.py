@@ -1,10 +1,14 @@
-"""Bounds known before the exact search: the least conceivable load, the semidefinite traffic bound.
+"""Bounds known before the exact search: the least conceivable load, the traffic bounds.
 
-Both are lower bounds on the objective of every mapping the allocator may
-return, so the reported gap is taken against the larger of them and the
-solver's own bound. The semidefinite one (``sdp.py``, ``sdp_solve.py``) runs
-for ``traffic`` when ``sdp_bound`` allows it and the system is small enough for
-SCS to finish within its share of the budget (``docs/allocation.md``).
+Each is a lower bound on the objective of every mapping the allocator may
+return, so the reported gap is taken against the larger of it and the
+solver's own bound. For ``traffic``, the semidefinite bound (``sdp.py``,
+``sdp_solve.py``) runs when ``sdp_bound`` allows it and the system is small
+enough for SCS to finish within its share of the budget; where it does not
+run, the pair LP of triangles and capacity stars (``pairs_bound.py``) does.
+The semidefinite bound is the stronger on every system measured (133 against
+123 on gen100, 242 against 219 on gen200, ``docs/allocation.md``), so the two
+never both take a share of the budget.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from typing import Any
 
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.encoding import model_load
+from sla_sea.allocator.pairs_bound import pair_bound
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.sdp import instance
 from sla_sea.allocator.sdp_solve import SdpBound, solve_sdp
@@ -44,28 +49,61 @@ def first_bound(  # noqa: PLR0917 - the run's pieces, handed over once
 ) -> float | None:
     """The bound before any solve (``fresh``: not a repair, not ``balance``'s second stage).
 
-    The semidefinite bound's figures go into ``details`` (``sdp_bound``,
-    ``sdp_seconds``, ``sdp_status``); Ctrl-C during it sets ``interrupted``.
+    The traffic bounds' figures go into ``details`` (``sdp_bound``,
+    ``sdp_seconds``, ``sdp_status``; or ``pair_bound``, ``pair_seconds``);
+    Ctrl-C during either sets ``interrupted``.
     """
     if not fresh:
         return None
     if opts.objective == "balance":
         return balance_bound(sla, n_proc)
-    if opts.objective != "traffic" or opts.sdp_bound == "off":
+    if opts.objective != "traffic":
         return None
-    if progress is not None:
-        progress.update("semidefinite bound")
     try:
-        got = traffic_bound(sla, opts, n_proc, deadline)
+        got = _semidefinite(sla, opts, n_proc, deadline, details, progress)
+        if got is None:
+            got = _pairs(sla, opts, deadline, details, progress)
     except KeyboardInterrupt:
         details["interrupted"] = True
         return None
+    return got
+
+
+def _semidefinite(  # noqa: PLR0917 - first_bound's pieces
+    sla: Sla,
+    opts: AllocationOptions,
+    n_proc: int,
+    deadline: float | None,
+    details: dict[str, Any],
+    progress: Progress | None,
+) -> float | None:
+    if opts.sdp_bound == "off":
+        return None
+    if progress is not None:
+        progress.update("semidefinite bound")
+    got = traffic_bound(sla, opts, n_proc, deadline)
     if got is None:
         return None
     details.update(sdp_bound=got.value, sdp_seconds=got.seconds, sdp_status=got.status)
     if progress is not None:
         progress.set_sdp(got.value)
     return got.value
+
+
+def _pairs(
+    sla: Sla,
+    opts: AllocationOptions,
+    deadline: float | None,
+    details: dict[str, Any],
+    progress: Progress | None,
+) -> float | None:
+    if progress is not None:
+        progress.update("pair bound")
+    began = time.perf_counter()
+    got = pair_bound(sla, opts, deadline)
+    if got is not None:
+        details.update(pair_bound=got, pair_seconds=time.perf_counter() - began)
+    return got
 
 
 def traffic_bound(

@@ -226,14 +226,16 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _bounds(result: Any) -> tuple[str, ...]:
-    """The solver's bound beside the semidefinite one, when that ran (the gap uses the better)."""
-    sdp = result.details.get("sdp_bound")
-    if sdp is None:
-        return ()
-    own = result.details.get("solver_bound")
-    shown = "-" if own is None else f"{own:.4g}"
-    secs = result.details.get("sdp_seconds", 0.0)
-    return (f"bounds: solver {shown}, semidefinite {sdp:g} ({secs:.2f} s); gap against the larger",)
+    """The solver's bound beside the traffic bound that ran (the gap uses the better)."""
+    for key, name in (("sdp", "semidefinite"), ("pair", "pair LP")):
+        value = result.details.get(f"{key}_bound")
+        if value is not None:
+            own = result.details.get("solver_bound")
+            shown = "-" if own is None else f"{own:.4g}"
+            secs = result.details.get(f"{key}_seconds", 0.0)
+            line = f"bounds: solver {shown}, {name} {value:g} ({secs:.2f} s)"
+            return (f"{line}; gap against the larger",)
+    return ()
 
 
 def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: Any) -> int:
