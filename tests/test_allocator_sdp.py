@@ -202,6 +202,22 @@ class TestInAllocate:
         assert traffic_bound(sla, replace(base, load_bound=None), 4, None) is None
 
 
+def test_pair_lp_where_the_semidefinite_bound_does_not_run() -> None:
+    """`--sdp-bound off`: the pair LP of triangles and stars bounds the traffic instead.
+
+    R-ROSACE, 4 processors, load <= 0.25: the optimum is 7, so a valid bound is
+    at most 7; the output names the pair LP, and no semidefinite figure is given.
+    """
+    opts = AllocationOptions(processors=4, objective="traffic", load_bound=0.25, sdp_bound="off")
+    r = allocate_with(load_sla(str(RR)), opts)
+    assert r.objective_value == 7
+    assert "sdp_bound" not in r.details
+    assert 0 <= r.details["pair_bound"] <= 7
+    (line,) = _bounds(r)
+    assert line.startswith("bounds: solver ")
+    assert f", pair LP {r.details['pair_bound']:g} (" in line
+
+
 def test_options_file_refuses_a_bad_mode() -> None:
     """`maybe` is no mode (E106 at 1:12); `off` and `on`, YAML 1.1 booleans, are the modes."""
     with pytest.raises(LoadError) as info:
