@@ -1,16 +1,20 @@
 """The semantic kernel: apart from its oracle, and one chain for checker and allocator.
 
-The in-process engine is the operational oracle that the property tests
+The engines are the operational oracle that the property tests
 (``tests/property/test_executor_vs_predictor.py``) compare with
-:mod:`sla_sea.semantics`: if it imported the kernel, both sides of the
-comparison could share one bug. This reads the import statements of the
-engine's source, so it holds for imports inside functions too.
+:mod:`sla_sea.semantics`: if one of them imported the kernel, both sides of the
+comparison could share one bug. This reads the import statements of every
+module of ``engines/`` (the shared LP step, the in-process engine, the mosaik
+orchestrator and processor process), so it holds for imports inside functions
+too.
 """
 
 from __future__ import annotations
 
 import ast
 from pathlib import Path
+
+import pytest
 
 from sla_sea import load_sea, load_sla
 from sla_sea.latency import path_latency
@@ -31,10 +35,22 @@ def _imported_modules(path: Path) -> set[str]:
     return out
 
 
-def test_the_oracle_imports_nothing_from_the_semantic_kernel() -> None:
-    mods = _imported_modules(SRC / "engines" / "inprocess.py")
-    assert "sla_sea.model" in mods  # the parse saw the engine's real imports
+ENGINE_MODULES = sorted((SRC / "engines").glob("*.py"))
+
+
+@pytest.mark.parametrize("path", ENGINE_MODULES, ids=lambda p: p.name)
+def test_the_oracle_imports_nothing_from_the_semantic_kernel(path: Path) -> None:
+    """Every module of ``engines/``: the shared step, both engines, their wire format."""
+    mods = _imported_modules(path)
+    assert any(m.startswith("sla_sea") for m in mods)  # the parse saw real imports
     assert not [m for m in mods if m.startswith("sla_sea.semantics") or m == "sla_sea.timing"]
+
+
+def test_the_oracle_covers_the_shared_step() -> None:
+    """The shared step is among the modules checked above, and both engines run it."""
+    assert "lpstep.py" in {p.name for p in ENGINE_MODULES}
+    for engine in ("inprocess.py", "mosaik_processor.py"):
+        assert "sla_sea.engines.lpstep" in _imported_modules(SRC / "engines" / engine), engine
 
 
 def test_the_kernel_imports_no_analysis_or_engine() -> None:

@@ -77,9 +77,17 @@ def load_module(spec: str) -> ModuleType:
 
 
 def build_implementations(
-    module: ModuleType, sla: Sla, *, scenario: int | None = None
+    module: ModuleType,
+    sla: Sla,
+    *,
+    scenario: int | None = None,
+    faults: Mapping[str, tuple[int, float]] | None = None,
 ) -> dict[str, Implementation]:
     """Call the module's ``build`` and check that it covers every model of the SLA.
+
+    ``faults`` (model -> (tick, bias)), when given, is passed on as ``build``'s
+    ``faults=`` (the R-ROSACE models take it); without, ``build`` is called
+    without it, so modules that do not know it keep working.
 
     Raises:
         ImplementationError: ``build`` is missing, or a model has no implementation.
@@ -88,7 +96,10 @@ def build_implementations(
     if build is None or not callable(build):
         msg = f"models module `{module.__name__}` has no `build(sla, *, scenario=None)` function"
         raise ImplementationError(msg)
-    impls = dict(build(sla, scenario=scenario))
+    if faults is None:
+        impls = dict(build(sla, scenario=scenario))
+    else:
+        impls = dict(build(sla, scenario=scenario, faults=faults))
     missing = [m for m in sla.model_names if m not in impls]
     if missing:
         msg = "no implementation for model(s) " + ", ".join(f"`{m}`" for m in missing)

@@ -1,5 +1,10 @@
 """Execution engines: the in-process executor (the oracle) and the distributed mosaik engine.
 
+Both run the same step of a logical processor (:mod:`.lpstep`); they differ in
+how they schedule processors and carry values between them. No module here
+imports :mod:`sla_sea.semantics`: the engines are the independent operational
+oracle that the property tests compare with it.
+
 ``ENGINES`` names each engine's entry point; the mosaik one is imported only
 when asked for, because mosaik is an optional dependency.
 """

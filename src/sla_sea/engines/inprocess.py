@@ -6,12 +6,15 @@ instance a read gets (it imports nothing from there, not even the clock). The
 property tests compare what it observes with what :mod:`sla_sea.semantics`
 predicts; two implementations that agree are the evidence that both are right.
 
-Logical processors run one after another at each logical instant, which gives
-the results of the concurrent execution the semantics defines: a processor
-publishes its outputs with timestamp ``t + ts``, strictly after ``t``, so no
-processor can see what another produced at the same instant, whatever order
-they are stepped in. Inside a processor, models run in the mapping's order and
-share memory.
+What one processor does at one instant is :func:`sla_sea.engines.lpstep.step`,
+which the mosaik processor process runs too; this module schedules the
+processors and carries values between them, in one process. Processors run
+one after another at each logical instant, which gives the results of the
+concurrent execution the semantics defines: a value written at ``t`` on one
+processor becomes visible on another at ``t + ts`` at the earliest, strictly
+after ``t``, so no processor can see what another produced at the same instant,
+whatever order they are stepped in. An inter-processor dataflow is the
+consumer's channel, which the producer's output feeds directly.
 
 Every value carries the instant of the producer instance that wrote it, so the
 executor records, for each read, which instance it actually got (observed
@@ -23,29 +26,29 @@ from __future__ import annotations
 
 import csv
 import io
-from collections import deque
 from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field
-from math import gcd, lcm
+from math import gcd
 
+from sla_sea.engines import lpstep
+from sla_sea.engines.lpstep import DEFAULT_INITIAL, LogicalProcessor, Memory, ObservedRead
 from sla_sea.implementation import Implementation
-from sla_sea.model import Dataflow, Processor, Sea, Sla, Value
+from sla_sea.model import Sea, Sla, Value
 
 #: Ticks per second for each time unit (the trace's ``t`` column is in seconds).
 TICKS_PER_SECOND: dict[str, int] = {"s": 1, "ms": 1_000, "us": 1_000_000, "ns": 1_000_000_000}
 
-#: What a port without a declared initial value holds before its producer runs.
-DEFAULT_INITIAL: Value = 0.0
-
-
-@dataclass(frozen=True, slots=True)
-class ObservedRead:
-    """One read: ``consumer.input`` at ``time`` got the value of the producer at ``source``."""
-
-    consumer: str
-    input: str
-    time: int
-    source: int | None  # None: the port's initial value
+# DEFAULT_INITIAL and ObservedRead live in lpstep; they stay importable from here.
+__all__ = [
+    "DEFAULT_INITIAL",
+    "TICKS_PER_SECOND",
+    "ObservedRead",
+    "Run",
+    "base_step",
+    "default_sample_period",
+    "sample_times",
+    "simulate",
+]
 
 
 @dataclass(slots=True)
@@ -89,37 +92,6 @@ def _cell(v: Value) -> str:
     return str(v)
 
 
-@dataclass(slots=True)
-class _Input:
-    port: str
-    producer: str
-    output: str
-    remote: bool
-    initial: Value
-
-
-@dataclass(slots=True)
-class _Job:
-    name: str
-    period: int
-    offset: int
-    impl: Implementation
-    inputs: list[_Input]
-    #: Remote channels fed by each output port of this model.
-    publishes: dict[str, list[deque[tuple[int, Value, int]]]]
-
-
-@dataclass(slots=True)
-class _Channel:
-    """An inter-processor dataflow: pending (timestamp, value, source) and the current one."""
-
-    pending: deque[tuple[int, Value, int]]
-    value: Value
-    source: int | None
-    #: Under `exchange: common-steps`: values are taken only at multiples of this.
-    every: int = 1
-
-
 def simulate(
     sla: Sla,
     sea: Sea,
@@ -138,133 +110,65 @@ def simulate(
     sample holds the value the model last produced at or before that instant.
     With ``provenance``, every read is recorded as an :class:`ObservedRead`.
     """
-    jobs_by_proc, channels = _build(sla, sea, implementations)
-    latest: dict[tuple[str, str], tuple[Value, int | None]] = {}
-    for m in sla.models:
-        for p in m.outputs:
-            latest[(m.name, p.name)] = (m.initial.get(p.name, DEFAULT_INITIAL), None)
-    # The oracle's own clock: the gcd of every timestep and phase.
-    base = gcd(0, *(v for p in sea.processors for v in (p.timestep, p.phase))) or 1
-    sample = sample_period or gcd(0, *(m.period for m in sla.models)) or 1
+    memory: Memory = {}
+    read_ports: list[tuple[str, str]] = []
+    flat: list[int | None] | None = [] if provenance else None
+    lps = [
+        lpstep.build(sla, sea, p, implementations, memory=memory, read_ports=read_ports, reads=flat)
+        for p in sea.processors
+    ]
+    _connect(sla, sea, lps)
+    base = base_step(sea)
+    sample = sample_period or default_sample_period(sla)
     run = Run(time_unit=sla.time_unit, sample_period=sample)
     recorded: list[tuple[str, str]] = []
     for r in record:
         model, _, port = r.partition(".")
         recorded.append((model, port))
     for key in recorded:
-        if key not in latest:
+        if key not in memory:
             msg = f"cannot record `{'.'.join(key)}`: no such output"
             raise ValueError(msg)
         run.traces[".".join(key)] = []
-    reads: list[ObservedRead] | None = [] if provenance else None
-    procs: list[tuple[Processor, list[_Job]]] = [(p, jobs_by_proc[p.name]) for p in sea.processors]
+    procs = list(zip(sea.processors, lps, strict=True))
     t = 0
     while t < duration:
-        for proc, jobs in procs:
+        for proc, lp in procs:
             if proc.steps_at(t):
-                _lp_step(t, proc.timestep, jobs, channels, latest, reads=reads)
+                lpstep.step(lp, t)
         if t % sample == 0:
             run.times.append(t)
             for key in recorded:
-                run.traces[".".join(key)].append(latest[key][0])
+                run.traces[".".join(key)].append(memory[key][0])
         if on_step is not None:
             on_step(t)
         t += base
-    run.reads = reads
+    run.reads = None if flat is None else lpstep.observed(read_ports, flat)
     return run
 
 
-def _lp_step(
-    t: int,
-    ts: int,
-    jobs: list[_Job],
-    channels: dict[tuple[str, str], _Channel],
-    latest: dict[tuple[str, str], tuple[Value, int | None]],
-    *,
-    reads: list[ObservedRead] | None,
-) -> None:
-    """One step at ``t`` of a processor with timestep ``ts`` running ``jobs`` in order."""
-    # Step 2 of the LP loop: retrieve what other processors published
-    # with a timestamp <= t, before any model of this step runs.
-    for job in jobs:
-        for inp in job.inputs:
-            if inp.remote:
-                ch = channels[(job.name, inp.port)]
-                if t % ch.every:
-                    continue
-                while ch.pending and ch.pending[0][0] <= t:
-                    _, ch.value, ch.source = ch.pending.popleft()
-    for job in jobs:
-        if t < job.offset or (t - job.offset) % job.period:
-            continue
-        values: dict[str, Value] = {}
-        for inp in job.inputs:
-            src: int | None
-            if inp.remote:
-                ch = channels[(job.name, inp.port)]
-                values[inp.port], src = ch.value, ch.source
-            else:
-                values[inp.port], src = latest[(inp.producer, inp.output)]
-            if reads is not None:
-                reads.append(ObservedRead(job.name, inp.port, t, src))
-        outputs = job.impl.step(t, values)
-        # Every declared output (publishes has one entry per port, with
-        # the remote channels it feeds); undeclared ones are never read.
-        for port, chans in job.publishes.items():
-            v = outputs[port]
-            latest[(job.name, port)] = (v, t)
-            for q in chans:
-                q.append((t + ts, v, t))
-
-
-def _build(
-    sla: Sla, sea: Sea, implementations: Mapping[str, Implementation]
-) -> tuple[dict[str, list[_Job]], dict[tuple[str, str], _Channel]]:
-    channels: dict[tuple[str, str], _Channel] = {}
-    jobs_by_proc: dict[str, list[_Job]] = {}
-    job_of: dict[str, _Job] = {}
-    for proc in sea.processors:
-        jobs: list[_Job] = []
-        for name in proc.order:
-            m = sla.model(name)
-            inputs: list[_Input] = []
-            for df in sla.inputs_of(name):
-                remote = sea.processor_of(df.producer).name != proc.name
-                initial = sla.initial_value(df)
-                inputs.append(
-                    _Input(
-                        df.input,
-                        df.producer,
-                        df.output,
-                        remote,
-                        DEFAULT_INITIAL if initial is None else initial,
-                    )
-                )
-            job = _Job(name, m.period, m.offset, implementations[name], inputs, {})
-            jobs.append(job)
-            job_of[name] = job
-        jobs_by_proc[proc.name] = jobs
-    for m in sla.models:
-        job_of[m.name].publishes = {p.name: [] for p in m.outputs}
+def _connect(sla: Sla, sea: Sea, lps: list[LogicalProcessor]) -> None:
+    """Each inter-processor dataflow: the producer's output feeds the consumer's channel."""
+    by_name = {lp.name: lp for lp in lps}
+    jobs = {job.name: job for lp in lps for job in lp.jobs}
     for df in sla.dataflows:
-        if sea.processor_of(df.producer).name == sea.processor_of(df.consumer).name:
-            continue
-        initial = sla.initial_value(df)
-        q: deque[tuple[int, Value, int]] = deque()
-        channels[(df.consumer, df.input)] = _Channel(
-            q, DEFAULT_INITIAL if initial is None else initial, None, _every(sea, df)
-        )
-        job_of[df.producer].publishes[df.output].append(q)
-    return jobs_by_proc, channels
+        consumer = by_name[sea.processor_of(df.consumer).name]
+        ch = consumer.channels.get((df.consumer, df.input))
+        if ch is not None:
+            jobs[df.producer].sinks[df.output].append(ch.pending)
 
 
-def _every(sea: Sea, df: Dataflow) -> int:
-    """How often ``df``'s consumer takes what its producer published (libcosim's rule).
+def base_step(sea: Sea) -> int:
+    """The oracle's own clock: the gcd of every timestep and phase."""
+    return gcd(0, *(v for p in sea.processors for v in (p.timestep, p.phase))) or 1
 
-    Written without :mod:`sla_sea.semantics`, so that the property tests compare two
-    implementations: under ``common-steps``, only at instants that are step
-    boundaries of both processors.
-    """
-    if sea.exchange != "common-steps":
-        return 1
-    return lcm(sea.processor_of(df.producer).timestep, sea.processor_of(df.consumer).timestep)
+
+def default_sample_period(sla: Sla) -> int:
+    """The default sampling of a trace: the gcd of the periods."""
+    return gcd(0, *(m.period for m in sla.models)) or 1
+
+
+def sample_times(sla: Sla, sea: Sea, duration: int, sample_period: int | None) -> list[int]:
+    """The instants :func:`simulate` samples: base steps in ``[0, duration)`` on the sampling."""
+    sample = sample_period or default_sample_period(sla)
+    return [t for t in range(0, duration, base_step(sea)) if t % sample == 0]

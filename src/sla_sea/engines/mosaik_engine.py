@@ -5,9 +5,12 @@ in its own process, started by mosaik or already running at an address and
 reached with mosaik's ``connect``. Every inter-processor dataflow becomes a
 mosaik connection ``time_shifted=ts_producer``; values carry the instant of the
 producer instance, and the receiving processor applies the read rule of
-``docs/semantics.md`` section 4 itself. The results equal
+``docs/semantics.md`` section 4 itself, in the step it shares with the
+in-process engine (:mod:`.lpstep`). The results equal
 :func:`sla_sea.engines.inprocess.simulate`'s, read for read (``docs/distributed.md``
-gives the mapping and its limits).
+gives the mapping and its limits); the traces are sampled on the in-process
+engine's clock. Like every module of ``engines/``, this one imports nothing from
+:mod:`sla_sea.semantics`, so that the engines stay an independent oracle.
 
 mosaik is optional: it is imported only inside these functions, and its
 absence raises :class:`MosaikMissingError`.
@@ -19,16 +22,23 @@ import heapq
 import sys
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
+from math import lcm
 from operator import attrgetter
 from pathlib import Path as FsPath
 from types import ModuleType
 from typing import Any
 
-from sla_sea.engines.inprocess import DEFAULT_INITIAL, TICKS_PER_SECOND, ObservedRead, Run
+from sla_sea.engines import lpstep
+from sla_sea.engines.inprocess import (
+    TICKS_PER_SECOND,
+    Run,
+    default_sample_period,
+    sample_times,
+)
+from sla_sea.engines.lpstep import DEFAULT_INITIAL, ObservedRead
 from sla_sea.engines.mosaik_wire import attr_name, decode_value, system_spec
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError, require
-from sla_sea.semantics.clock import lcm_of, period_gcd, step_instants
 
 #: The error for a missing mosaik (the name predates :mod:`sla_sea.optional`).
 MosaikMissingError = MissingDependencyError
@@ -282,7 +292,7 @@ def lp_strides(sla: Sla, sea: Sea, duration: int) -> list[int]:
     """
     steps = [p.timestep for p in sea.processors]
     phased = any(p.phase for p in sea.processors)
-    common = lcm_of(steps)
+    common = lcm(1, *steps)
     whole = max(common, -(-duration // common) * common)
     bound: int | None = None
     for df in sla.dataflows:
@@ -309,19 +319,14 @@ def _check_record(job: MosaikJob) -> None:
             raise ValueError(msg)
 
 
-def _sample_times(job: MosaikJob) -> tuple[int, list[int]]:
-    """The executor's sampling: every ``sample`` ticks among its base steps."""
-    sample = job.sample_period or period_gcd(job.sla)
-    return sample, [t for t in step_instants(job.sea, 0, job.duration) if t % sample == 0]
-
-
 def _empty_run(job: MosaikJob) -> Run:
-    sample, _ = _sample_times(job)
+    sample = job.sample_period or default_sample_period(job.sla)
     return Run(time_unit=job.sla.time_unit, sample_period=sample)
 
 
 def _fill_run(job: MosaikJob, run: Run, results: list[dict[str, Any]]) -> None:
-    _, run.times = _sample_times(job)
+    # The executor's sampling, so that the two runs compare sample for sample.
+    run.times = sample_times(job.sla, job.sea, job.duration, job.sample_period)
     history: dict[str, list[Any]] = {}
     for res in results:
         history.update(res["history"])
@@ -351,9 +356,4 @@ def _fill_run(job: MosaikJob, run: Run, results: list[dict[str, Any]]) -> None:
 def _reads_of(res: Mapping[str, Any]) -> list[ObservedRead]:
     """The reads of one processor, from their flat ``[port, t, source, ...]`` form."""
     ports = [(str(c), str(p)) for c, p in res["read_ports"]]
-    flat = res["reads"] or []
-    reads: list[ObservedRead] = []
-    for k in range(0, len(flat), 3):
-        consumer, port = ports[flat[k]]
-        reads.append(ObservedRead(consumer, port, flat[k + 1], flat[k + 2]))
-    return reads
+    return lpstep.observed(ports, res["reads"] or [])

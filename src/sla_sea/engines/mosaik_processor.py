@@ -10,37 +10,35 @@ mosaik entity; the simulator steps at the gcd of its processors' timesteps, and
 a processor acts only at multiples of its own timestep (with one processor per
 process, as ``sla simulate --engine mosaik`` starts them, that is its timestep).
 
-Every published value travels as ``[source_time, value]``: the instant of the
-producer instance that wrote it. The receiver buffers what arrives and accepts
-a value only once ``source_time + ts_producer <= t`` (``docs/semantics.md`` section 4), so the
-read rule is applied here, exactly, whatever mosaik's delivery time; the
-engine's time-shifted connections only guarantee that nothing due at ``t`` is
-still in flight when the consumer steps at ``t`` (``docs/distributed.md``).
+What a processor does at one of its instants is :func:`sla_sea.engines.lpstep.step`,
+the in-process engine's code; this module feeds it from mosaik and back. Every
+published value travels as ``[source_time, value]``: the instant of the
+producer instance that wrote it. The receiver buffers what arrives in the
+input's channel, and the step accepts a value only once ``source_time +
+ts_producer <= t`` (``docs/semantics.md`` section 4), so the read rule is applied
+in this process, exactly, whatever mosaik's delivery time; the engine's
+time-shifted connections only guarantee that nothing due at ``t`` is still in
+flight when the consumer steps at ``t`` (``docs/distributed.md``). Like the
+in-process engine, this module imports nothing from :mod:`sla_sea.semantics`.
 """
 
 from __future__ import annotations
 
 import signal
 import sys
-from collections import deque
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from math import lcm
+from math import gcd
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
-from sla_sea.engines.inprocess import DEFAULT_INITIAL
+from sla_sea.engines import lpstep
+from sla_sea.engines.lpstep import LogicalProcessor
 from sla_sea.engines.mosaik_wire import attr_name, decode_value, system_from_spec
 from sla_sea.fmu_runtime import close_all, with_fmus
-from sla_sea.implementation import (
-    Implementation,
-    ImplementationError,
-    build_implementations,
-    load_module,
-)
-from sla_sea.model import Dataflow, Sea, Sla, Value
+from sla_sea.implementation import Implementation, build_implementations, load_module
+from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError, require
-from sla_sea.semantics.clock import gcd_of
 
 if TYPE_CHECKING:
     import mosaik_api_v3
@@ -61,57 +59,28 @@ MODEL = "Processor"
 
 
 @dataclass(slots=True)
-class _Channel:
-    """A remote input: what has arrived and not yet become due, and the current value."""
-
-    delay: int
-    value: Value
-    source: int | None = None
-    last_seen: int = -1
-    pending: deque[tuple[int, Value]] = field(default_factory=deque)
-    #: Under `exchange: common-steps`: values are taken only at multiples of this.
-    every: int = 1
-
-
-@dataclass(slots=True)
-class _Job:
-    name: str
-    period: int
-    offset: int
-    impl: Implementation
-    #: (port, producer, output, remote, read-port index)
-    inputs: list[tuple[str, str, str, bool, int]]
-    outputs: tuple[str, ...]
-
-
-@dataclass(slots=True)
-class _Lp:
-    """One hosted logical processor of one system."""
+class _Hosted:
+    """One hosted logical processor of one system, and what mosaik exchanges with it."""
 
     key: str
-    timestep: int
+    lp: LogicalProcessor
     #: The processor's steps (and mosaik steps) are at ``phase + k * stride``.
     phase: int
     #: Logical time covered by one mosaik step: the timestep, or a batch of
     #: several LP steps when the engine found the lookahead to allow it.
     stride: int
     duration: int
-    jobs: list[_Job]
-    channels: dict[tuple[str, str], _Channel]
-    latest: dict[tuple[str, str], tuple[Value, int | None]]
     #: Output ports with a consumer on another processor.
     published: set[tuple[str, str]]
-    recorded: set[tuple[str, str]]
+    #: Recorded ``model.port`` -> its ``(t_m, value)`` changes.
     history: dict[str, list[tuple[int, Value]]]
-    #: Flat ``[port index, t, source, ...]``: three ints a read keep the
-    #: results message small and quick to decode (half a million reads).
-    reads: list[int | None] | None
-    #: Port index -> ``[consumer, input]``.
-    read_ports: list[list[str]] = field(default_factory=list)
-    #: Published attribute -> ``[[t_m, value], ...]`` produced in this step.
-    updated: dict[str, list[Any]] = field(default_factory=dict)
-    #: Input attribute name -> channel key.
-    attr_in: dict[str, tuple[str, str]] = field(default_factory=dict)
+    #: Port index -> ``(consumer, input)``, for the flat reads (three ints a
+    #: read keep the results message small and quick to decode).
+    read_ports: list[tuple[str, str]]
+    #: Published attribute -> ``(t_m, value)`` produced in this mosaik step.
+    updated: dict[str, list[tuple[int, Value]]] = field(default_factory=dict)
+    #: Input attribute name -> (channel key, newest ``t_m`` received).
+    attr_in: dict[str, tuple[tuple[str, str], int]] = field(default_factory=dict)
 
 
 _MODULES: dict[str, ModuleType] = {}
@@ -126,24 +95,7 @@ def _load_system(entry: Mapping[str, Any]) -> tuple[Sla, Sea]:
     return sla, loader.load_sea(entry["mapping"], sla)
 
 
-def _implementations(
-    module: ModuleType, sla: Sla, scenario: int | None, faults: Mapping[str, Any] | None
-) -> dict[str, Implementation]:
-    if not faults:
-        return build_implementations(module, sla, scenario=scenario)
-    # ``build_implementations`` has no ``faults``: call the module's own
-    # ``build`` (the R-ROSACE models take it) and check its answer the same way.
-    impls = dict(
-        module.build(sla, scenario=scenario, faults={m: tuple(f) for m, f in faults.items()})
-    )
-    missing = [m for m in sla.model_names if m not in impls]
-    if missing:
-        msg = "no implementation for model(s) " + ", ".join(f"`{m}`" for m in missing)
-        raise ImplementationError(msg)
-    return impls
-
-
-def build_lp(entry: Mapping[str, Any]) -> _Lp:
+def build_lp(entry: Mapping[str, Any]) -> _Hosted:
     """The state of one hosted processor, from its ``init`` entry."""
     sla, sea = _load_system(entry)
     key = str(entry["key"])
@@ -154,7 +106,13 @@ def build_lp(entry: Mapping[str, Any]) -> _Lp:
         module = _MODULES.get(spec)
         if module is None:
             module = _MODULES[spec] = load_module(spec)
-        python = _implementations(module, sla, entry.get("scenario"), entry.get("faults"))
+        faults = entry.get("faults")
+        python = build_implementations(
+            module,
+            sla,
+            scenario=entry.get("scenario"),
+            faults={m: tuple(f) for m, f in faults.items()} if faults else None,
+        )
     # Each process loads the FMUs of its own models only.
     impls = with_fmus(
         sla,
@@ -163,68 +121,64 @@ def build_lp(entry: Mapping[str, Any]) -> _Lp:
         only=proc.order,
         start_values=entry.get("start_values"),
     )
+    read_ports: list[tuple[str, str]] = []
+    lp = lpstep.build(
+        sla,
+        sea,
+        proc,
+        impls,
+        memory={},
+        read_ports=read_ports,
+        reads=[] if entry.get("provenance") else None,
+    )
     mine = set(proc.order)
-    latest: dict[tuple[str, str], tuple[Value, int | None]] = {}
-    for name in proc.order:
-        m = sla.model(name)
-        for p in m.outputs:
-            latest[(name, p.name)] = (m.initial.get(p.name, DEFAULT_INITIAL), None)
-    jobs: list[_Job] = []
-    channels: dict[tuple[str, str], _Channel] = {}
-    attr_in: dict[str, tuple[str, str]] = {}
-    read_ports: list[list[str]] = []
-    for name in proc.order:
-        m = sla.model(name)
-        inputs: list[tuple[str, str, str, bool, int]] = []
-        for df in sla.inputs_of(name):
-            remote = df.producer not in mine
-            inputs.append((df.input, df.producer, df.output, remote, len(read_ports)))
-            read_ports.append([name, df.input])
-            if remote:
-                initial = sla.initial_value(df)
-                channels[(name, df.input)] = _Channel(
-                    sea.processor_of(df.producer).timestep,
-                    DEFAULT_INITIAL if initial is None else initial,
-                    every=_every(sea, df),
-                )
-                attr_in[attr_name(key, name, df.input)] = (name, df.input)
-        jobs.append(_Job(name, m.period, m.offset, impls[name], inputs, m.output_names))
-    published = {
-        (df.producer, df.output)
-        for df in sla.dataflows
-        if df.producer in mine and df.consumer not in mine
-    }
-    recorded: set[tuple[str, str]] = set()
-    for r in entry.get("record", ()):
-        model, port = str(r).split(".", 1)
-        if model in mine:
-            recorded.add((model, port))
-    return _Lp(
+    hosted = _Hosted(
         key=key,
-        timestep=proc.timestep,
+        lp=lp,
         phase=proc.phase,
         stride=int(entry.get("stride") or proc.timestep),
         duration=int(entry["duration"]),
-        jobs=jobs,
-        channels=channels,
-        latest=latest,
-        published=published,
-        recorded=recorded,
-        history={f"{m}.{p}": [] for m, p in recorded},
-        reads=[] if entry.get("provenance") else None,
+        published={
+            (df.producer, df.output)
+            for df in sla.dataflows
+            if df.producer in mine and df.consumer not in mine
+        },
+        history={},
         read_ports=read_ports,
-        attr_in=attr_in,
     )
+    for name, port in lp.channels:
+        hosted.attr_in[attr_name(key, name, port)] = ((name, port), -1)
+    _connect_sinks(hosted, entry.get("record", ()))
+    return hosted
 
 
-def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
-    """Buffer what arrived, then, if ``lp`` acts at ``t``, run its steps in ``[t, t + stride)``."""
-    lp.updated = {}
+def _connect_sinks(hosted: _Hosted, record: Iterable[object]) -> None:
+    """Published outputs feed this step's messages; recorded ones, their history."""
+    recorded: set[tuple[str, str]] = set()
+    for r in record:
+        model, port = str(r).split(".", 1)
+        recorded.add((model, port))
+    for job in hosted.lp.jobs:
+        for port, sinks in job.sinks.items():
+            if (job.name, port) in hosted.published:
+                updates: list[tuple[int, Value]] = []
+                hosted.updated[attr_name(hosted.key, job.name, port)] = updates
+                sinks.append(updates)
+            if (job.name, port) in recorded:
+                sinks.append(hosted.history.setdefault(f"{job.name}.{port}", []))
+
+
+def step_lp(hosted: _Hosted, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
+    """Buffer what arrived; if ``hosted`` acts at ``t``, run its steps in ``[t, t + stride)``."""
+    for updates in hosted.updated.values():
+        updates.clear()
+    channels = hosted.lp.channels
     for attr, by_source in received.items():
-        key = lp.attr_in.get(attr)
-        if key is None:
+        known = hosted.attr_in.get(attr)
+        if known is None:
             continue
-        ch = lp.channels[key]
+        key, last_seen = known
+        ch = channels[key]
         for batch in by_source.values():
             # None is the initial data that mosaik requires on a
             # time-shifted connection: the port's initial value stands.
@@ -232,53 +186,14 @@ def step_lp(lp: _Lp, t: int, received: Mapping[str, Mapping[str, Any]]) -> None:
                 continue
             for sent_raw, value in batch:
                 sent = int(sent_raw)
-                if sent > ch.last_seen:
-                    ch.last_seen = sent
+                if sent > last_seen:
+                    last_seen = sent
                     ch.pending.append((sent, decode_value(value)))
-    if t < lp.phase or (t - lp.phase) % lp.stride or t >= lp.duration:
+        hosted.attr_in[attr] = (key, last_seen)
+    if t < hosted.phase or (t - hosted.phase) % hosted.stride or t >= hosted.duration:
         return
-    for instant in range(t, min(t + lp.stride, lp.duration), lp.timestep):
-        _lp_step(lp, instant)
-
-
-def _every(sea: Sea, df: Dataflow) -> int:
-    """Common-step exchange (libcosim's rule): take values only at shared step boundaries."""
-    if sea.exchange != "common-steps":
-        return 1
-    return lcm(sea.processor_of(df.producer).timestep, sea.processor_of(df.consumer).timestep)
-
-
-def _lp_step(lp: _Lp, t: int) -> None:
-    """One LP step at ``t`` (semantics, section 3): accept what became visible, then run models."""
-    for ch in lp.channels.values():
-        if t % ch.every:
-            continue
-        while ch.pending and ch.pending[0][0] + ch.delay <= t:
-            ch.source, ch.value = ch.pending.popleft()
-    latest = lp.latest
-    reads = lp.reads
-    for job in lp.jobs:
-        if t < job.offset or (t - job.offset) % job.period:
-            continue
-        values: dict[str, Value] = {}
-        for port, producer, output, remote, index in job.inputs:
-            src: int | None
-            if remote:
-                ch = lp.channels[(job.name, port)]
-                values[port], src = ch.value, ch.source
-            else:
-                values[port], src = latest[(producer, output)]
-            if reads is not None:
-                reads.extend((index, t, src))
-        outputs = job.impl.step(t, values)
-        for port in job.outputs:
-            v = outputs[port]
-            k = (job.name, port)
-            latest[k] = (v, t)
-            if k in lp.published:
-                lp.updated.setdefault(attr_name(lp.key, job.name, port), []).append([t, v])
-            if k in lp.recorded:
-                lp.history[f"{job.name}.{port}"].append((t, v))
+    for instant in range(t, min(t + hosted.stride, hosted.duration), hosted.lp.timestep):
+        lpstep.step(hosted.lp, instant)
 
 
 def next_step(time: int, starts: list[tuple[int, int]], step_size: int) -> int:
@@ -309,7 +224,7 @@ class ProcessorSim(mosaik_api_v3.Simulator):
             }
         )
         self.entries: dict[str, Mapping[str, Any]] = {}
-        self.lps: dict[str, _Lp] = {}
+        self.lps: dict[str, _Hosted] = {}
         self.step_size = 1
         self.starts: list[tuple[int, int]] = []
         self.finalizing = False
@@ -327,7 +242,7 @@ class ProcessorSim(mosaik_api_v3.Simulator):
             self.starts.append((lp.phase, lp.stride))
             attrs.extend(lp.attr_in)
             attrs.extend(attr_name(lp.key, m, p) for m, p in sorted(lp.published))
-        self.step_size = gcd_of(lp.stride for lp in self.lps.values())
+        self.step_size = gcd(0, *(lp.stride for lp in self.lps.values())) or 1
         self.meta["models"][MODEL] = {
             "public": True,
             "params": ["key"],
@@ -356,12 +271,13 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         data: dict[str, Any] = {}
         for eid, attrs in outputs.items():
             updated = self.lps[eid].updated
-            data[eid] = {a: updated[a] for a in attrs if a in updated}
+            # Copies: the lists are cleared at the next step.
+            data[eid] = {a: list(updated[a]) for a in attrs if updated.get(a)}
         return data
 
     def _close_implementations(self) -> None:
         for lp in self.lps.values():
-            close_all(job.impl for job in lp.jobs)
+            close_all(job.impl for job in lp.lp.jobs)
 
     def finalize(self) -> None:
         """Free every implementation that holds resources (FMU instances); idempotent."""
@@ -371,7 +287,7 @@ class ProcessorSim(mosaik_api_v3.Simulator):
     def results(self, key: str) -> dict[str, Any]:
         """What processor ``key`` observed: reads and the history of recorded outputs."""
         lp = self.lps[key]
-        return {"reads": lp.reads, "read_ports": lp.read_ports, "history": lp.history}
+        return {"reads": lp.lp.reads, "read_ports": lp.read_ports, "history": lp.history}
 
 
 def main() -> None:
