@@ -8,6 +8,15 @@ Laws:
   ``t + ts_A`` on, never earlier (formalism 4), in both directions of a cycle;
 - processors already running at loopback addresses (mosaik's ``connect``) give
   the same answers as processors started by mosaik.
+
+A mosaik world costs a process per processor and a round trip per step, so the
+default run starts few of them: the hand-worked systems and the random ones
+share one world (:func:`shared_world`; each process hosts processor ``k`` of
+every system, systems are not connected, and each LP applies the read rule
+itself, so sharing changes no read), the random ones over one hyperperiod after
+the warm-up (:func:`short_duration`). The same cases over three hyperperiods,
+each random system with one process per processor, and R-ROSACE's 15-process
+mapping run under ``-m slow``.
 """
 
 from __future__ import annotations
@@ -17,6 +26,7 @@ import socket
 import subprocess
 import sys
 import time
+from dataclasses import dataclass
 from math import gcd
 from pathlib import Path as FsPath
 
@@ -27,6 +37,7 @@ pytest.importorskip("mosaik")
 from sla_sea.engines import ENGINES
 from sla_sea.engines.inprocess import Run, simulate
 from sla_sea.engines.mosaik_engine import (
+    PROCESSOR_MODULE,
     MosaikJob,
     lp_strides,
     run_jobs,
@@ -94,6 +105,30 @@ def duration_of(sla: Sla, sea: Sea) -> int:
     return 3 * hyperperiod(sla, sea) + max(m.offset for m in sla.models) + 1
 
 
+def short_duration(sla: Sla, sea: Sea) -> int:
+    """The warm-up (every model has run and its value crossed: largest offset plus
+    largest timestep), then one hyperperiod ``H``.
+
+    A read at ``t`` gets the newest instance ``t_m`` with ``t_m + ts_producer <=
+    t`` (under common steps, taken at multiples of the two timesteps' lcm), so
+    after the warm-up the reads repeat with period ``H``: one hyperperiod sees
+    every steady-state read pattern once, and the warm-up every initial-value
+    read. A batch is the lcm of the timesteps (see ``lp_strides``), which divides
+    ``H``, and the shorter run leaves every stride as it is
+    (:meth:`TestStrides.test_short_prefix_keeps_the_strides`).
+    """
+    warm = max(m.offset for m in sla.models) + max(p.timestep for p in sea.processors)
+    return warm + hyperperiod(sla, sea) + 1
+
+
+def random_jobs(seed: int, count: int, *, phases: bool = False, short: bool) -> list[MosaikJob]:
+    rng = random.Random(seed)
+    jobs = [job_for(*random_system(rng, i, phases=phases)) for i in range(count)]
+    if short:
+        jobs = [job_for(j.sla, j.sea, short_duration(j.sla, j.sea)) for j in jobs]
+    return jobs
+
+
 def reference(job: MosaikJob) -> Run:
     impls = build_implementations(load_module(MODELS), job.sla)
     return simulate(
@@ -143,23 +178,90 @@ def fig9() -> Sla:
     )
 
 
+def hand_worked() -> dict[str, MosaikJob]:
+    """The hand-worked systems of :class:`TestReadRule` and :class:`TestStrides`."""
+    sla = fig9()
+    first = Sea(
+        "p1",
+        (
+            Processor("lp_a", ("A",), 10),
+            Processor("lp_b", ("B",), 10),
+            Processor("lp_c", ("C",), 10),
+        ),
+    )
+    second = Sea("p2", (Processor("lp1", ("A", "C"), 10), Processor("lp2", ("B",), 10)))
+    slow_fast = Sla(
+        "slow-fast",
+        "ms",
+        (
+            Model("P", 5, outputs=(Port("o"),)),
+            Model("Q", 1, inputs=(Port("i0"),), outputs=(Port("o"),)),
+        ),
+        (Dataflow("P", "o", "Q", "i0"),),
+    )
+    fast_slow = Sla(
+        "fast-slow",
+        "ms",
+        (
+            Model("P", 4, inputs=(Port("i0"),), outputs=(Port("o"),)),
+            Model("Q", 6, inputs=(Port("i0"),), outputs=(Port("o"),)),
+        ),
+        (Dataflow("P", "o", "Q", "i0"), Dataflow("Q", "o", "P", "i0")),
+    )
+    return {
+        "fig9-first": job_for(sla, first, 40),
+        "fig9-second": job_for(sla, second, 40),
+        "slow-fast": job_for(
+            slow_fast, Sea("s", (Processor("lp0", ("P",), 5), Processor("lp1", ("Q",), 1))), 16
+        ),
+        "fast-slow": job_for(
+            fast_slow, Sea("s", (Processor("lp0", ("P",), 4), Processor("lp1", ("Q",), 6))), 25
+        ),
+        "batched-cycle": job_for(*TestStrides.pair(1, 2), 12),
+    }
+
+
+@dataclass(frozen=True)
+class World:
+    """The runs of one shared mosaik world, by name and in generation order."""
+
+    hand: dict[str, tuple[MosaikJob, Run]]
+    random: list[tuple[MosaikJob, Run]]
+    phased: list[tuple[MosaikJob, Run]]
+
+
+@pytest.fixture(scope="module")
+def shared_world() -> World:
+    """One world: the hand-worked systems, 240 random and 80 phased ones (short prefixes).
+
+    Each process hosts processor ``k`` of every system; the systems are not
+    connected, so each runs as it would alone (the slow tests run the random
+    ones in worlds of their own, over three hyperperiods).
+    """
+    hand = hand_worked()
+    plain = random_jobs(8, 240, short=True)
+    phased = random_jobs(17, 80, phases=True, short=True)
+    jobs = [*hand.values(), *plain, *phased]
+    runs = run_jobs(jobs, shared=True)
+    pairs = list(zip(jobs, runs, strict=True))
+    return World(
+        hand=dict(zip(hand, pairs[: len(hand)], strict=True)),
+        random=pairs[len(hand) : len(hand) + len(plain)],
+        phased=pairs[len(hand) + len(plain) :],
+    )
+
+
+def sources(run: Run) -> dict[tuple[str, str, int], int | None]:
+    assert run.reads is not None
+    return {(r.consumer, r.input, r.time): r.source for r in run.reads}
+
+
 class TestReadRule:
     """Delivery across processors follows formalism 4 exactly, on hand-worked cases."""
 
-    def test_fig9_first_partition(self) -> None:
+    def test_fig9_first_partition(self, shared_world: World) -> None:
         """Every model on its own LP (ts 10): each remote read at t gets the instance t - 10."""
-        sla = fig9()
-        sea = Sea(
-            "p1",
-            (
-                Processor("lp_a", ("A",), 10),
-                Processor("lp_b", ("B",), 10),
-                Processor("lp_c", ("C",), 10),
-            ),
-        )
-        run = run_jobs([job_for(sla, sea, 40)])[0]
-        assert run.reads is not None
-        got = {(r.consumer, r.input, r.time): r.source for r in run.reads}
+        got = sources(shared_world.hand["fig9-first"][1])
         assert got[("C", "a", 0)] is None
         assert got[("C", "b", 0)] is None
         assert got[("C", "a", 10)] == 0
@@ -167,68 +269,38 @@ class TestReadRule:
         assert got[("A", "x", 10)] == 0
         assert got[("A", "x", 30)] == 20
 
-    def test_fig9_second_partition(self) -> None:
+    def test_fig9_second_partition(self, shared_world: World) -> None:
         """A before C on C's LP, B elsewhere: C at t reads A from t and B from t - 10."""
-        sla = fig9()
-        sea = Sea("p2", (Processor("lp1", ("A", "C"), 10), Processor("lp2", ("B",), 10)))
-        run = run_jobs([job_for(sla, sea, 40)])[0]
-        assert run.reads is not None
-        got = {(r.consumer, r.input, r.time): r.source for r in run.reads}
+        got = sources(shared_world.hand["fig9-second"][1])
         assert [got[("C", "a", t)] for t in (0, 10, 20, 30)] == [0, 10, 20, 30]
         assert [got[("C", "b", t)] for t in (0, 10, 20, 30)] == [None, 0, 10, 20]
         # C's output reaches A, before it in the order, one step later.
         assert [got[("A", "x", t)] for t in (0, 10, 20, 30)] == [None, 0, 10, 20]
 
-    def test_producer_timestep_sets_the_delay(self) -> None:
+    def test_producer_timestep_sets_the_delay(self, shared_world: World) -> None:
         """A fast consumer (ts 1) reads a slow producer (period 5, ts 5) 5 ticks after each run."""
-        sla = Sla(
-            "slow-fast",
-            "ms",
-            (
-                Model("P", 5, outputs=(Port("o"),)),
-                Model("Q", 1, inputs=(Port("i0"),), outputs=(Port("o"),)),
-            ),
-            (Dataflow("P", "o", "Q", "i0"),),
-        )
-        sea = Sea("s", (Processor("lp0", ("P",), 5), Processor("lp1", ("Q",), 1)))
-        run = run_jobs([job_for(sla, sea, 16)])[0]
+        run = shared_world.hand["slow-fast"][1]
         assert run.reads is not None
-        sources = [r.source for r in run.reads if r.consumer == "Q"]
-        assert sources == [None] * 5 + [0] * 5 + [5] * 5 + [10]
+        got = [r.source for r in run.reads if r.consumer == "Q"]
+        assert got == [None] * 5 + [0] * 5 + [5] * 5 + [10]
 
-    def test_slow_consumer_gets_latest_due(self) -> None:
+    def test_slow_consumer_gets_latest_due(self, shared_world: World) -> None:
         """A consumer at ts 6 reads a producer of ts 4: the latest t_m with t_m + 4 <= t."""
-        sla = Sla(
-            "fast-slow",
-            "ms",
-            (
-                Model("P", 4, outputs=(Port("o"),)),
-                Model("Q", 6, inputs=(Port("i0"),), outputs=(Port("o"),)),
-            ),
-            (Dataflow("P", "o", "Q", "i0"), Dataflow("Q", "o", "P", "i0")),
-        )
-        sla = Sla(
-            sla.name,
-            "ms",
-            (
-                Model("P", 4, inputs=(Port("i0"),), outputs=(Port("o"),)),
-                sla.models[1],
-            ),
-            sla.dataflows,
-        )
-        sea = Sea("s", (Processor("lp0", ("P",), 4), Processor("lp1", ("Q",), 6)))
-        run = run_jobs([job_for(sla, sea, 25)])[0]
+        run = shared_world.hand["fast-slow"][1]
         assert run.reads is not None
         q = [(r.time, r.source) for r in run.reads if r.consumer == "Q"]
         assert q == [(0, None), (6, 0), (12, 8), (18, 12), (24, 20)]
         p = [(r.time, r.source) for r in run.reads if r.consumer == "P"]
         assert p == [(0, None), (4, None), (8, 0), (12, 6), (16, 6), (20, 12), (24, 18)]
 
-
     def test_common_steps_exchange(self) -> None:
         """Under `exchange: common-steps` (libcosim's rule), producer step 20, consumer 50:
         values cross at multiples of 100 only, so the consumer at 100 and 150 reads the
-        producer's step of 80, at 200 and 250 that of 180 (as the executor does)."""
+        producer's step of 80, at 200 and 250 that of 180 (as the executor does).
+
+        In a world of its own, one process per processor: its 300 ms would make the
+        shared world three times as long (that world steps at the finest timestep).
+        """
         sla = Sla(
             "libcosim",
             "ms",
@@ -254,43 +326,63 @@ class TestReadRule:
 class TestIdentityRandom:
     """Random systems: mosaik and the executor agree on traces and provenance."""
 
-    def test_240_random_systems_shared_processes(self) -> None:
-        """240 random systems, run side by side in one world, equal the executor's runs."""
-        rng = random.Random(8)
-        jobs = [job_for(*random_system(rng, i)) for i in range(240)]
-        runs = run_jobs(jobs, shared=True)
-        for job, got in zip(jobs, runs, strict=True):
+    def test_240_random_systems_shared_processes(self, shared_world: World) -> None:
+        """240 random systems, run side by side in one world, equal the executor's runs.
+
+        Over one hyperperiod after the warm-up (:func:`short_duration`); the slow
+        test below runs three.
+        """
+        assert len(shared_world.random) == 240
+        for job, got in shared_world.random:
             assert_same(got, reference(job))
 
-    def test_random_systems_one_process_per_processor(self) -> None:
-        """Random systems of 2-4 processors, each processor its own process, equal the executor."""
-        rng = random.Random(88)
-        done = 0
-        while done < 6:
-            sla, sea = random_system(rng, done)
-            if len(sea.processors) < 2 or not sla.dataflows:
-                continue
-            job = job_for(sla, sea)
-            assert_same(run_jobs([job])[0], reference(job))
-            done += 1
-
-    def test_random_phased_systems(self) -> None:
-        """Processors stepping at ``phase + k * ts``: 80 shared, and one process each, equal."""
-        rng = random.Random(17)
-        jobs = [job_for(*random_system(rng, i, phases=True)) for i in range(80)]
-        assert any(p.phase for job in jobs for p in job.sea.processors)
+    @pytest.mark.slow
+    def test_240_random_systems_three_hyperperiods(self) -> None:
+        """The same 240 systems over three hyperperiods, in a world of their own."""
+        jobs = random_jobs(8, 240, short=False)
         for job, got in zip(jobs, run_jobs(jobs, shared=True), strict=True):
             assert_same(got, reference(job))
-        done = 0
-        while done < 1:
-            sla, sea = random_system(rng, done, phases=True)
-            if len(sea.processors) < 2 or not sla.dataflows or not any(
-                p.phase for p in sea.processors
-            ):
+
+    @staticmethod
+    def own_process_systems(seed: int, count: int, *, phases: bool = False) -> list[MosaikJob]:
+        """Random systems with 2 or more LPs and a dataflow (with ``phases``, a phase)."""
+        rng = random.Random(seed)
+        if phases:  # the shared test drew its 80 systems from this generator first
+            for i in range(80):
+                random_system(rng, i, phases=True)
+        jobs: list[MosaikJob] = []
+        while len(jobs) < count:
+            sla, sea = random_system(rng, len(jobs), phases=phases)
+            if len(sea.processors) < 2 or not sla.dataflows:
                 continue
-            job = job_for(sla, sea)
+            if phases and not any(p.phase for p in sea.processors):
+                continue
+            jobs.append(job_for(sla, sea))
+        return jobs
+
+    @pytest.mark.slow
+    def test_random_systems_one_process_per_processor(self) -> None:
+        """Random systems of 2-4 processors, each processor its own process, equal the executor.
+
+        Six without phases and one with, a world each. The default run has one
+        process per processor in the loopback test, the common-steps case and
+        R-ROSACE's fcc-reverse-order mapping, and phases in the shared world.
+        """
+        jobs = [*self.own_process_systems(88, 6), *self.own_process_systems(17, 1, phases=True)]
+        for job in jobs:
             assert_same(run_jobs([job])[0], reference(job))
-            done += 1
+
+    def test_random_phased_systems(self, shared_world: World) -> None:
+        """Processors stepping at ``phase + k * ts``: 80 systems in the shared world, equal."""
+        assert any(p.phase for job, _ in shared_world.phased for p in job.sea.processors)
+        for job, got in shared_world.phased:
+            assert_same(got, reference(job))
+
+    @pytest.mark.slow
+    def test_random_phased_systems_three_hyperperiods(self) -> None:
+        jobs = random_jobs(17, 80, phases=True, short=False)
+        for job, got in zip(jobs, run_jobs(jobs, shared=True), strict=True):
+            assert_same(got, reference(job))
 
     def test_spec_round_trip(self) -> None:
         """The inline spec carries models, dataflows, initial values and processors unchanged."""
@@ -321,21 +413,26 @@ def listening(port: int) -> bool:
     return False
 
 
-def start_standalone(port: int) -> subprocess.Popen[bytes]:
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "sla_sea.engines.mosaik_processor", f"127.0.0.1:{port}", "--remote"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+def start_standalone(ports: list[int]) -> list[subprocess.Popen[bytes]]:
+    """One processor process per port, started together, once each listens."""
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-m", PROCESSOR_MODULE, f"127.0.0.1:{port}", "--remote"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        for port in ports
+    ]
     # The process accepts exactly one connection (mosaik's), so readiness is
     # read from the kernel's socket table rather than probed by connecting.
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline:
-        if listening(port):
-            return proc
+        if all(listening(port) for port in ports):
+            return procs
         time.sleep(0.05)
-    proc.kill()
-    pytest.fail(f"processor process did not listen on port {port}")
+    for proc in procs:
+        proc.kill()
+    pytest.fail(f"processor processes did not all listen on ports {ports}")
 
 
 class TestAcrossHosts:
@@ -353,7 +450,7 @@ class TestAcrossHosts:
             ),
         )
         ports = [free_port(), free_port()]
-        procs = [start_standalone(p) for p in ports]
+        procs = start_standalone(ports)
         try:
             job = job_for(sla, sea, 200)
             run = run_jobs(
@@ -377,9 +474,9 @@ class TestAcrossHosts:
 
 
 RROSACE_CASES = [
-    ("centralized", 10_000),
-    ("fcc-reverse-order", 10_000),
-    ("distributed", 3_000),
+    ("centralized", 1_000),
+    ("fcc-reverse-order", 1_000),
+    pytest.param("distributed", 3_000, marks=pytest.mark.slow),
 ]
 
 
@@ -411,7 +508,16 @@ class TestIdentityRrosace:
 
     @pytest.mark.parametrize(("mapping", "duration"), RROSACE_CASES)
     def test_scenario1_prefix(self, mapping: str, duration: int) -> None:
-        """The first seconds of scenario 1 give identical Vz/h traces and provenance."""
+        """The first second of scenario 1 gives identical Vz/h traces and provenance.
+
+        R-ROSACE's periods and timesteps are 5, 10 and 20 ms and no model has an
+        offset, so its hyperperiod is 20 ms and its warm-up 20 ms: one second is
+        49 hyperperiods after it. Centralized runs it in one mosaik step (its
+        stride is the whole run), fcc-reverse-order in 50 batches of 20 ms over
+        two processes. The 15 processes of the distributed mapping (3 s, each
+        model its own process) run under ``-m slow``, as do all 100 s of the
+        three mappings.
+        """
         got, want = rrosace_pair(mapping, duration)
         assert want.reads
         assert_same(got, want)
@@ -493,16 +599,40 @@ class TestStrides:
         assert strides["fcc-reverse-order"] == [20, 20]
         assert strides["distributed"] == [5, 5, 5, 20, 10, 10, 10, 10, 20, 20, 20, 20, 20, 20, 5]
 
-    def test_batched_cycle_reads_in_executor_order(self) -> None:
+    def test_batched_cycle_reads_in_executor_order(self, shared_world: World) -> None:
         """A 1 ms / 2 ms cycle run in 2 ms batches gives the executor's reads, in its order."""
-        sla, sea = self.pair(1, 2)
-        job = job_for(sla, sea, 12)
-        got, want = run_jobs([job])[0], reference(job)
+        job, got = shared_world.hand["batched-cycle"]
+        assert lp_strides(job.sla, job.sea, job.duration) == [2, 2]
+        want = reference(job)
         assert got.traces == want.traces
         assert got.reads == want.reads
         # A (ts 1) sees B's instance at t_m only from t_m + 2 on.
         a = [(r.time, r.source) for r in got.reads or [] if r.consumer == "A"]
         assert a[:6] == [(0, None), (1, None), (2, 0), (3, 0), (4, 2), (5, 2)]
+
+    def test_short_prefix_keeps_the_strides(self) -> None:
+        """One hyperperiod after the warm-up batches every random system as three do.
+
+        With an inter-processor dataflow, the strides are the same; without, one
+        mosaik step covers the whole run, whatever its length.
+        """
+        crossing = 0
+        for seed, count, phases in ((8, 240, False), (17, 80, True)):
+            shorter = random_jobs(seed, count, phases=phases, short=True)
+            longer = random_jobs(seed, count, phases=phases, short=False)
+            for short, long in zip(shorter, longer, strict=True):
+                assert short.duration < long.duration
+                got = lp_strides(short.sla, short.sea, short.duration)
+                sea = short.sea
+                if any(
+                    sea.processor_of(d.producer) != sea.processor_of(d.consumer)
+                    for d in short.sla.dataflows
+                ):
+                    crossing += 1
+                    assert got == lp_strides(long.sla, long.sea, long.duration)
+                else:
+                    assert min(got) >= short.duration
+        assert crossing >= 100  # 150 of the 320 systems exchange values across processors
 
     def test_random_systems_exercise_batching(self) -> None:
         """Most of the 240 random systems of the identity test run batched on some LP."""
