@@ -10,7 +10,7 @@ Laws:
   the same answers as processors started by mosaik.
 
 A mosaik world costs a process per processor and a round trip per step, so the
-default run starts few of them: the hand-worked systems and the random ones
+default run starts few of them: most hand-worked systems and the random ones
 share one world (:func:`shared_world`; each process hosts processor ``k`` of
 every system, systems are not connected, and each LP applies the read rule
 itself, so sharing changes no read), the random ones over one hyperperiod after
