@@ -16,7 +16,8 @@ every system, systems are not connected, and each LP applies the read rule
 itself, so sharing changes no read), the random ones over one hyperperiod after
 the warm-up (:func:`short_duration`). The same cases over three hyperperiods,
 each random system with one process per processor, and R-ROSACE's 15-process
-mapping run under ``-m slow``.
+mapping are marked ``deep`` (``.ci/run`` runs them); all 100 s of R-ROSACE
+under ``-m slow``.
 """
 
 from __future__ import annotations
@@ -235,7 +236,7 @@ def shared_world() -> World:
     """One world: the hand-worked systems, 240 random and 80 phased ones (short prefixes).
 
     Each process hosts processor ``k`` of every system; the systems are not
-    connected, so each runs as it would alone (the slow tests run the random
+    connected, so each runs as it would alone (the deep tests run the random
     ones in worlds of their own, over three hyperperiods).
     """
     hand = hand_worked()
@@ -329,14 +330,14 @@ class TestIdentityRandom:
     def test_240_random_systems_shared_processes(self, shared_world: World) -> None:
         """240 random systems, run side by side in one world, equal the executor's runs.
 
-        Over one hyperperiod after the warm-up (:func:`short_duration`); the slow
+        Over one hyperperiod after the warm-up (:func:`short_duration`); the deep
         test below runs three.
         """
         assert len(shared_world.random) == 240
         for job, got in shared_world.random:
             assert_same(got, reference(job))
 
-    @pytest.mark.slow
+    @pytest.mark.deep
     def test_240_random_systems_three_hyperperiods(self) -> None:
         """The same 240 systems over three hyperperiods, in a world of their own."""
         jobs = random_jobs(8, 240, short=False)
@@ -360,7 +361,7 @@ class TestIdentityRandom:
             jobs.append(job_for(sla, sea))
         return jobs
 
-    @pytest.mark.slow
+    @pytest.mark.deep
     def test_random_systems_one_process_per_processor(self) -> None:
         """Random systems of 2-4 processors, each processor its own process, equal the executor.
 
@@ -378,7 +379,7 @@ class TestIdentityRandom:
         for job, got in shared_world.phased:
             assert_same(got, reference(job))
 
-    @pytest.mark.slow
+    @pytest.mark.deep
     def test_random_phased_systems_three_hyperperiods(self) -> None:
         jobs = random_jobs(17, 80, phases=True, short=False)
         for job, got in zip(jobs, run_jobs(jobs, shared=True), strict=True):
@@ -476,7 +477,7 @@ class TestAcrossHosts:
 RROSACE_CASES = [
     ("centralized", 1_000),
     ("fcc-reverse-order", 1_000),
-    pytest.param("distributed", 3_000, marks=pytest.mark.slow),
+    pytest.param("distributed", 3_000, marks=pytest.mark.deep),
 ]
 
 
@@ -515,8 +516,8 @@ class TestIdentityRrosace:
         49 hyperperiods after it. Centralized runs it in one mosaik step (its
         stride is the whole run), fcc-reverse-order in 50 batches of 20 ms over
         two processes. The 15 processes of the distributed mapping (3 s, each
-        model its own process) run under ``-m slow``, as do all 100 s of the
-        three mappings.
+        model its own process) are a ``deep`` case; all 100 s of the three
+        mappings run under ``-m slow``.
         """
         got, want = rrosace_pair(mapping, duration)
         assert want.reads

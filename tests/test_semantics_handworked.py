@@ -1,4 +1,4 @@
-"""Hand-worked answers for the read rule, latencies and coincidence (docs/semantics.md sections 4-6).
+"""Hand-worked answers for the read rule, latencies and coincidence (docs/semantics.md 4-6).
 
 Every expected value below is worked out by hand in the test's docstring from
 ``docs/semantics.md`` section 4: a consumer at ``t`` reads the latest producer
