@@ -412,7 +412,10 @@ class TestOspConfiguration:
 
         The Python reference: examples/rrosace under `distributed` (one
         processor per model, timestep = its period), which is libcosim's SEA
-        here since R-ROSACE's step sizes are harmonic.
+        here since R-ROSACE's step sizes are harmonic. In process, both run
+        the first 30 s of scenario 1: the response has risen (5.1 s) and
+        settled (8.3 s) well before, so all four figures are measured and met,
+        and the two runs agree on each; on mosaik (slow), all 100 s.
         """
         import shutil
 
@@ -425,13 +428,15 @@ class TestOspConfiguration:
         args = ["import", str(osp / "OspSystemStructure.xml"), "-o", str(tmp_path / "m.yaml")]
         assert cli_main([*args, "--mapping-out", str(mapping)]) == 0
         capsys.readouterr()
-        models = ["--models", str(EX / "models.py"), "--engine", engine]
+        duration = [] if engine == "mosaik" else ["--duration", "30"]
+        models = ["--models", str(EX / "models.py"), "--engine", engine, *duration]
         code = cli_main(["simulate", str(osp / "model.yaml"), str(mapping), *models])
         out = capsys.readouterr().out
         assert code == 0
         assert out.startswith("running 15 model(s) as FMUs named by the model file's")
         reference = [str(EX / "model.yaml"), str(EX / "mappings" / "distributed.yaml")]
-        assert cli_main(["simulate", *reference, "--models", str(EX / "models.py")]) == 0
+        python = ["--models", str(EX / "models.py"), *duration]
+        assert cli_main(["simulate", *reference, *python]) == 0
         python_out = capsys.readouterr().out
         assert out.splitlines()[2:] == python_out.splitlines()[1:]
         assert out.count(" met (") == 4
