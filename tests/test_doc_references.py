@@ -15,6 +15,13 @@ import pytest
 ROOT = FsPath(__file__).resolve().parent.parent
 TOP = ("examples", "docs", "src", "tests", "benchmarks", ".ci")
 FILES = sorted([*(ROOT / "src").rglob("*.py"), *(ROOT / "docs").rglob("*.md"), ROOT / "README.md"])
+#: Read by a contributor too: no pointer outside the repository there either.
+OTHER_FILES = sorted(
+    p
+    for top in ("tests", "benchmarks", "examples")
+    for p in (ROOT / top).rglob("*")
+    if p.suffix in (".py", ".md", ".yaml", ".ipynb") and p != FsPath(__file__).resolve()
+)
 
 MD_NAME = re.compile(r"(?<![\w/.-])([\w./-]+\.md)\b")
 LINK = re.compile(r"\]\(([^)\s#]+)(?:#[^)]*)?\)")
@@ -45,7 +52,7 @@ def test_every_named_file_exists(path: FsPath) -> None:
     assert missing == []
 
 
-@pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(ROOT)))
+@pytest.mark.parametrize("path", FILES + OTHER_FILES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_no_pointer_outside_the_repository(path: FsPath) -> None:
     """No rule, issue or specification that only exists outside the repository."""
     assert OUTSIDE.findall(path.read_text(encoding="utf-8")) == []

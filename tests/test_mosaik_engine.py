@@ -1,4 +1,4 @@
-"""The mosaik engine gives the in-process executor's results, read for read (issue 8).
+"""The mosaik engine gives the in-process executor's results, read for read.
 
 Laws:
 - for R-ROSACE scenario 1 on the centralized, fcc-reverse-order and distributed
