@@ -81,6 +81,8 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     ([*SIM, "--duration", "-1"], "--duration"),
     ([*SIM, "--duration", "ten"], "--duration"),
     ([*SIM, "--duration", "1e-9"], "--duration"),
+    # Scenario 3's altitude step is at 50 s: a 40 s run would measure nothing.
+    ([*SIM, "--scenario", "3", "--duration", "40"], "--duration 40`: scenario 3's step is at 50 s"),
     ([*SIM, "--scenario", "9"], "--scenario"),
     ([*SIM, "--scenario", "one"], "--scenario"),
     ([*SIM, "--record", "fcc1_com"], "--record"),

@@ -280,6 +280,13 @@ def run(args: argparse.Namespace) -> int:
     duration = round(seconds * per_s)
     if duration < 1:
         return _fail(f"`--duration {seconds:g}`: shorter than one tick (1 {sla.time_unit})")
+    if scenario is not None and seconds <= scenario.step_time:
+        # The figures are measured from the step on: a run that ends first measures nothing.
+        return _fail(
+            f"`--duration {seconds:g}`: scenario {scenario.number}'s step is at "
+            f"{scenario.step_time:g} s, so the run would end before it; give a longer "
+            f"`--duration` or leave it out (the scenario runs {scenario.duration:g} s)"
+        )
     record = list(args.record)
     if args.trace and not record:
         # A trace without --record holds every output: what one compares with
