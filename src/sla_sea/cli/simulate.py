@@ -254,6 +254,24 @@ def _format_metrics(scenario: Scenario, run: Run, style: Style) -> tuple[str, bo
     return "\n".join(lines) + "\n", passed
 
 
+def _duration(args: argparse.Namespace, sla: Sla, scenario: Scenario | None) -> int | str:
+    """The run's length in ticks, or what is wrong with ``--duration``."""
+    seconds = (
+        args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
+    )
+    duration = round(seconds * TICKS_PER_SECOND[sla.time_unit])
+    if duration < 1:
+        return f"`--duration {seconds:g}`: shorter than one tick (1 {sla.time_unit})"
+    if scenario is not None and seconds <= scenario.step_time:
+        # The figures are measured from the step on: a run that ends first measures nothing.
+        return (
+            f"`--duration {seconds:g}`: scenario {scenario.number}'s step is at "
+            f"{scenario.step_time:g} s, so the run would end before it; give a longer "
+            f"`--duration` or leave it out (the scenario runs {scenario.duration:g} s)"
+        )
+    return duration
+
+
 def run(args: argparse.Namespace) -> int:
     style = Style(color=sys.stdout.isatty())
     inputs = load_inputs(args.model, [args.mapping])
@@ -273,20 +291,9 @@ def run(args: argparse.Namespace) -> int:
                 + ", ".join(str(k) for k in sorted(scenarios))
             )
         scenario = scenarios.get(number)
-    per_s = TICKS_PER_SECOND[sla.time_unit]
-    seconds = (
-        args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
-    )
-    duration = round(seconds * per_s)
-    if duration < 1:
-        return _fail(f"`--duration {seconds:g}`: shorter than one tick (1 {sla.time_unit})")
-    if scenario is not None and seconds <= scenario.step_time:
-        # The figures are measured from the step on: a run that ends first measures nothing.
-        return _fail(
-            f"`--duration {seconds:g}`: scenario {scenario.number}'s step is at "
-            f"{scenario.step_time:g} s, so the run would end before it; give a longer "
-            f"`--duration` or leave it out (the scenario runs {scenario.duration:g} s)"
-        )
+    duration = _duration(args, sla, scenario)
+    if isinstance(duration, str):
+        return _fail(duration)
     record = list(args.record)
     if args.trace and not record:
         # A trace without --record holds every output: what one compares with
@@ -328,7 +335,7 @@ def run(args: argparse.Namespace) -> int:
             write_atomic(args.trace, result.to_csv())
         except AtomicWriteError as exc:
             return _fail(str(exc))
-    n = len(sea.processors)
+    n, seconds = len(sea.processors), duration / TICKS_PER_SECOND[sla.time_unit]
     sys.stdout.write(
         f"simulated {seconds:g} s of `{sla.name}` on `{sea.name}` "
         f"({n} processor{'s' * (n != 1)}, engine {args.engine})\n"
