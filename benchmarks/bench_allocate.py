@@ -73,7 +73,8 @@ def row(label: str, method: str, sla: Sla, opts: AllocationOptions) -> None:
     inc_txt = "-"
     if inc is not None:
         inc_txt = f"{traffic(sla, inc)} / {max_load(sla, inc):.4g}"
-    own, sdp = r.details.get("solver_bound"), r.details.get("sdp_bound")
+    own = r.details.get("solver_bound")
+    sdp = r.details.get("sdp_bound", r.details.get("pair_bound"))
     bounds = f"{'-' if own is None else f'{own:.4g}'} / {'-' if sdp is None else f'{sdp:g}'}"
     print(
         f"| {label} | {method} | {r.status} | {value} | {gap} | {wall:.1f} | "
@@ -89,7 +90,7 @@ def _fields(opts: AllocationOptions) -> dict[str, object]:
 def header() -> None:
     print(
         "| instance | method | status | value | gap | s | incumbent traffic / load "
-        "| verified mapping | checker | bound: solver / semidefinite |"
+        "| verified mapping | checker | bound: solver / semidefinite (or pair LP) |"
     )
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |", flush=True)
 
