@@ -41,6 +41,10 @@ class SearchLoop:
     bound: float | None = None
     #: The solver's own bound alone (``bound`` may also hold the semidefinite one).
     solver_bound: float | None = None
+    #: A bound on the primary objective alone, known before any solve (the mean
+    #: load, the semidefinite or pair LP traffic bound): the MILP's objective adds
+    #: tie-break terms below one unit, which this bound does not count.
+    primary_bound: float | None = None
     progress: Progress | None = None
 
     def remaining(self) -> float | None:

@@ -48,17 +48,25 @@ MAX_CELLS = LARGE_CELLS
 def _final_gap(status: str, loop: SearchLoop, value: float) -> float | None:
     """The verified mapping's gap against the best bound known.
 
-    ``value`` (the primary objective on the mapping) stands in for the MILP
-    objective when no solve evaluated the mapping (the partitioner alone).
+    Two gaps are valid: the MILP objective's (with its tie-break terms) against
+    the best bound, and the primary objective's (``value``, what is reported)
+    against a bound on the primary alone; the smaller is the tighter statement.
+    ``value`` stands in for the MILP objective when no solve evaluated the
+    mapping (the partitioner alone).
     """
     last = loop.last
     if status == OPTIMAL:
         return last.gap if last is not None and last.gap is not None else 0.0
     best = loop.best
-    if best is None or loop.bound is None:
+    if best is None:
         return None
-    obj = value if best.objective is None else best.objective
-    return max(0.0, obj - loop.bound) / max(abs(obj), 1e-9)
+    gaps = []
+    if loop.bound is not None:
+        obj = value if best.objective is None else best.objective
+        gaps.append(max(0.0, obj - loop.bound) / max(abs(obj), 1e-9))
+    if loop.primary_bound is not None:
+        gaps.append(max(0.0, value - loop.primary_bound) / max(abs(value), 1e-9))
+    return min(gaps, default=None)
 
 
 def _processors(opts: AllocationOptions, near: Sea | None) -> tuple[str, ...]:
@@ -187,6 +195,7 @@ def _allocate_once(
     loop.interrupted = bool(details.get("interrupted"))
     fresh = near is None and seed is None  # not a repair, not the second stage
     loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
+    loop.primary_bound = loop.bound
     if progress is not None:
         best = None if loop.best is None else loop.best.objective
         progress.update("exact search", best)
