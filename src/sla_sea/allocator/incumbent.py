@@ -112,17 +112,23 @@ class _State:
         return [r.constraint.name for r in report.constraints if not r.ok]
 
 
-def _gather(state: _State, name: str, deadline: float) -> bool:
-    """Try to put a violated constraint's models on one processor; True if violations drop."""
+def _members(state: _State, name: str) -> set[str]:
+    """The models on a constraint's paths."""
     c = next(c for c in state.sla.constraints if c.name == name)
-    models = {
+    return {
         m
         for p in constraint_paths(state.sla, c)
         for df in p.hops
         for m in (df.producer, df.consumer)
     }
+
+
+def _gather(state: _State, models: set[str], deadline: float) -> bool:
+    """Try to put ``models`` on one processor; True if the violations drop."""
     before = len(state.violated())
-    hosts = sorted({state.place[m] for m in models}, key=state.processors.index)
+    held = {state.place[m] for m in models}
+    # The processors holding some of them first, then the others (a cheap second chance).
+    hosts = sorted(state.processors, key=lambda p: (p not in held, state.processors.index(p)))
     for host in hosts:
         if time.perf_counter() > deadline:
             return False
@@ -133,6 +139,41 @@ def _gather(state: _State, name: str, deadline: float) -> bool:
             return True
         state.place = saved
     return False
+
+
+def _repair(state: _State, deadline: float) -> int | None:
+    """Gathers until every constraint holds: their count, or None (stuck or out of time).
+
+    A constraint whose gather fails alone is gathered with one fixed before
+    it (the most recent first): two constraints sharing models often break
+    each other when gathered apart (measured on gen100: most failed repairs).
+    """
+    moves = 0
+    fixed: list[set[str]] = []
+    while True:
+        bad = state.violated()
+        if not bad:
+            return moves
+        if time.perf_counter() > deadline:
+            return None
+        done = False
+        for c in bad:
+            models = _members(state, c)
+            if _gather(state, models, deadline):
+                fixed.append(models)
+                done = True
+                break
+        if not done:
+            models = _members(state, bad[0])
+            for group in reversed(fixed):
+                union = models | group
+                if _gather(state, union, deadline):
+                    fixed.append(union)
+                    done = True
+                    break
+        if not done:
+            return None
+        moves += 1
 
 
 def _fit_loads(state: _State, keep: set[str]) -> bool:
@@ -241,18 +282,23 @@ def _blocks(
     processors: Sequence[str],
     loads: Sequence[float],
     method: str,
+    *,
+    seed: int = 1,
+    mode: str = "strong",
+    room: float = 0.7,
 ) -> tuple[list[int], int]:
+    """A partition and its cut; ``room``: the share of the load bound's room it may use."""
     from sla_sea.allocator.partition import edge_cut  # noqa: PLC0415
 
     total = sum(loads)
     k = len(processors)
     if opts.objective == "traffic" and opts.load_bound is not None and total > 0:
         # Some room under the bound: the repair gathers constraints' models.
-        imbalance = max(0.001, (opts.load_bound * k / total - 1) * 0.7)
+        imbalance = max(0.001, (opts.load_bound * k / total - 1) * room)
     else:
         imbalance = 0.01
     graph = dataflow_graph(sla, loads)
-    blocks = partition(graph, k, imbalance, method)
+    blocks = partition(graph, k, imbalance, method, seed, mode)
     return blocks, edge_cut(graph, blocks)
 
 
@@ -324,15 +370,8 @@ def _attempt(
         state.limit = max(state.proc_loads().values()) * slack
     if not _fit_loads(state, set()):
         return None
-    moves = 0
-    while True:
-        bad = state.violated()
-        if not bad:
-            break
-        if time.perf_counter() > deadline or not any(_gather(state, c, deadline) for c in bad):
-            return None
-        moves += 1
-    if not _nonempty(state):
+    moves = _repair(state, deadline)
+    if moves is None or not _nonempty(state):
         return None
     moves += _improve(state, deadline)
     rank = {m: i for i, m in enumerate(models)}

@@ -22,6 +22,8 @@ from sla_sea.optional import require
 PARTITIONERS = ("kahip", "metis")
 #: Fixed seed: the same inputs give the same partition.
 SEED = 1
+#: kaffpa's preconfigurations, by name (the ``kahip`` module's constants).
+KAHIP_MODES = {"fast": 0, "eco": 1, "strong": 2, "fastsocial": 3, "ecosocial": 4, "strongsocial": 5}
 #: Loads become integer vertex weights in units of 1/LOAD_SCALE.
 LOAD_SCALE = 10_000
 
@@ -61,8 +63,18 @@ def dataflow_graph(sla: Sla, loads: Sequence[float]) -> Graph:
     return Graph(models, tuple(xadj), tuple(adjncy), tuple(ew), vw)
 
 
-def partition(graph: Graph, parts: int, imbalance: float, method: str = "kahip") -> list[int]:
+def partition(  # noqa: PLR0917 - the library's own knobs
+    graph: Graph,
+    parts: int,
+    imbalance: float,
+    method: str = "kahip",
+    seed: int = SEED,
+    mode: str = "strong",
+) -> list[int]:
     """The block of each vertex: ``parts`` blocks, each of weight <= (1 + imbalance) x mean.
+
+    ``seed`` is the library's random seed; ``mode`` KaHIP's preconfiguration
+    (a key of :data:`KAHIP_MODES`; METIS has none).
 
     Raises:
         MissingDependencyError: the library of ``method`` is not installed.
@@ -73,14 +85,14 @@ def partition(graph: Graph, parts: int, imbalance: float, method: str = "kahip")
     if parts >= n:
         return list(range(n))
     if method == "metis":
-        return _metis(graph, parts, imbalance)
-    return _kahip(graph, parts, imbalance)
+        return _metis(graph, parts, imbalance, seed)
+    return _kahip(graph, parts, imbalance, seed, KAHIP_MODES[mode])
 
 
-def _metis(graph: Graph, parts: int, imbalance: float) -> list[int]:
+def _metis(graph: Graph, parts: int, imbalance: float, seed: int) -> list[int]:
     pymetis = require("pymetis", purpose="partitioning with METIS", extra="allocate")
     # ufactor: allowed imbalance in thousandths of the mean.
-    options = pymetis.Options(seed=SEED, ufactor=max(1, int(imbalance * 1000)))
+    options = pymetis.Options(seed=seed, ufactor=max(1, int(imbalance * 1000)))
     _cut, blocks = pymetis.part_graph(
         parts,
         pymetis.CSRAdjacency(list(graph.xadj), list(graph.adjncy)),
@@ -91,9 +103,8 @@ def _metis(graph: Graph, parts: int, imbalance: float) -> list[int]:
     return [int(b) for b in blocks]
 
 
-def _kahip(graph: Graph, parts: int, imbalance: float) -> list[int]:
+def _kahip(graph: Graph, parts: int, imbalance: float, seed: int, mode: int) -> list[int]:
     kahip = require("kahip", purpose="partitioning with KaHIP", extra="allocate")
-    strong = 2  # kaffpa's STRONG mode: slower, but well inside the budget at 1 000 models
     _cut, blocks = kahip.kaffpa(
         list(graph.vweights),
         list(graph.xadj),
@@ -102,8 +113,8 @@ def _kahip(graph: Graph, parts: int, imbalance: float) -> list[int]:
         parts,
         imbalance,
         True,  # suppress output
-        SEED,
-        strong,
+        seed,
+        mode,
     )
     return [int(b) for b in blocks]
 

@@ -21,6 +21,7 @@ from sla_sea.allocator.explain import explain as explain_conflict
 from sla_sea.allocator.explain import phrase
 from sla_sea.allocator.incumbent import Incumbent
 from sla_sea.allocator.loop import SearchLoop
+from sla_sea.allocator.neighbourhood import improve
 from sla_sea.allocator.problem import (
     AllocationError,
     build_problem,
@@ -187,6 +188,7 @@ def _allocate_once(
     loop.interrupted = bool(details.get("interrupted"))
     fresh = near is None and seed is None  # not a repair, not the second stage
     loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
+    details.update(improve(loop, opts, fresh=fresh))
     if progress is not None:
         best = None if loop.best is None else loop.best.objective
         progress.update("exact search", best)

@@ -17,6 +17,7 @@ from sla_sea.allocator.adapter import solve_milp
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.incumbent import Incumbent, find_incumbent
 from sla_sea.allocator.outcome import MilpOutcome
+from sla_sea.allocator.pool import pool_incumbent
 from sla_sea.allocator.problem import AllocationProblem
 from sla_sea.checker import check
 from sla_sea.model import Sea, Sla
@@ -86,7 +87,11 @@ def first_incumbent(
     auto = ("metis", "kahip") if metis_first else ("kahip", "metis")
     methods = auto if opts.partitioner == "auto" else (opts.partitioner,)
     try:
-        inc = find_incumbent(sla, opts, processors, until, methods)
+        inc = None
+        if _pooled(opts) and not large:
+            inc = pool_incumbent(sla, opts, processors, until)
+        if inc is None:
+            inc = find_incumbent(sla, opts, processors, until, methods)
     except MissingDependencyError:
         return None, {"incumbent": "partitioner not installed"}
     if inc is None:
@@ -97,6 +102,20 @@ def first_incumbent(
         "partition_cut": inc.partition_cut,
         "incumbent_sea": inc.sea,
     }
+
+
+def _pooled(opts: AllocationOptions) -> bool:
+    """Whether several partitions are repaired (``pool.py``): ``traffic`` under a load bound.
+
+    Not with a requirement the partitioners ignore (``find_incumbent`` returns None then too).
+    """
+    if opts.pinned or opts.together or opts.apart or opts.timesteps:
+        return False
+    return (
+        opts.objective == "traffic"
+        and opts.load_bound is not None
+        and opts.partitioner in ("auto", "kahip")
+    )
 
 
 def warm_start(

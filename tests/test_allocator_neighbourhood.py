@@ -1,0 +1,66 @@
+"""Better ``traffic`` mappings: the pool of repaired partitions and the neighbourhood search.
+
+Known answers: both start from the single repaired KaHIP partition the
+allocator used before (``find_incumbent``), so neither may return more traffic
+than it; every mapping they return must pass the checker; two runs give the
+same mapping (fixed seeds, sub-solves run to optimality).
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from sla_sea.allocator.config import AllocationOptions
+from sla_sea.allocator.encoding import model_load
+from sla_sea.allocator.incumbent import find_incumbent
+from sla_sea.allocator.loop import SearchLoop
+from sla_sea.allocator.neighbourhood import improve
+from sla_sea.allocator.pool import pool_incumbent
+from sla_sea.allocator.problem import build_problem
+from sla_sea.allocator.verify import traffic
+from sla_sea.allocator.warm import warm_start
+from sla_sea.checker import check
+from sla_sea.model import Sea, Sla
+from tests.test_allocator import _generated
+
+pytest.importorskip("kahip")
+pytest.importorskip("cvxpy")
+
+PROCS = tuple(f"lp{i + 1}" for i in range(8))
+
+
+def _options(sla: Sla) -> AllocationOptions:
+    mean = sum(model_load(sla, m) for m in sla.model_names) / len(PROCS)
+    return AllocationOptions(processors=len(PROCS), objective="traffic", load_bound=1.2 * mean)
+
+
+def _searched(sla: Sla, opts: AllocationOptions, inc: Sea) -> Sea:
+    from sla_sea.allocator.incumbent import Incumbent
+
+    problem = build_problem(sla, opts, PROCS)
+    loop = SearchLoop(problem, None, opts.mip_gap)
+    loop.best, loop.start, _ = warm_start(sla, problem, Incumbent(inc, 0, 0, 0.0), None, "highs")
+    details = improve(loop, opts, fresh=True)
+    assert details["neighbourhood_solves"] > 0
+    assert loop.best is not None
+    return loop.best.sea
+
+
+def test_pool_and_search_beat_the_single_partition_deterministically() -> None:
+    sla = _generated(40)
+    opts = _options(sla)
+    far = time.perf_counter() + 600
+    single = find_incumbent(sla, opts, PROCS, far, ("kahip",))
+    assert single is not None
+    pooled = [pool_incumbent(sla, opts, PROCS, far) for _ in range(2)]
+    assert pooled[0] is not None
+    assert pooled[1] is not None
+    assert pooled[0].sea == pooled[1].sea
+    assert check(sla, pooled[0].sea).ok
+    assert traffic(sla, pooled[0].sea) <= traffic(sla, single.sea)
+    searched = [_searched(sla, opts, pooled[0].sea) for _ in range(2)]
+    assert searched[0] == searched[1]
+    assert check(sla, searched[0]).ok
+    assert traffic(sla, searched[0]) <= traffic(sla, pooled[0].sea)
