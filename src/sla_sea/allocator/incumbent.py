@@ -123,13 +123,17 @@ def _members(state: _State, name: str) -> set[str]:
     }
 
 
-def _gather(state: _State, models: set[str], deadline: float) -> bool:
-    """Try to put ``models`` on one processor; True if the violations drop."""
+def _gather(state: _State, models: set[str], deadline: float, *, others: bool = False) -> bool:
+    """Try to put ``models`` on one processor; True if the violations drop.
+
+    The hosts tried are the processors holding some of them, or (``others``)
+    the remaining ones.
+    """
     before = len(state.violated())
     held = {state.place[m] for m in models}
-    # The processors holding some of them first, then the others (a cheap second chance).
-    hosts = sorted(state.processors, key=lambda p: (p not in held, state.processors.index(p)))
-    for host in hosts:
+    for host in state.processors:
+        if (host in held) == others:
+            continue
         if time.perf_counter() > deadline:
             return False
         saved = dict(state.place)
@@ -144,9 +148,11 @@ def _gather(state: _State, models: set[str], deadline: float) -> bool:
 def _repair(state: _State, deadline: float) -> int | None:
     """Gathers until every constraint holds: their count, or None (stuck or out of time).
 
-    A constraint whose gather fails alone is gathered with one fixed before
-    it (the most recent first): two constraints sharing models often break
-    each other when gathered apart (measured on gen100: most failed repairs).
+    Each violated constraint is gathered on a processor holding some of its
+    models; failing that, on another processor; failing that, together with
+    the models of a constraint gathered before (the most recent first): two
+    constraints sharing models often break each other when gathered apart
+    (measured on gen100: most failed repairs).
     """
     moves = 0
     fixed: list[set[str]] = []
@@ -156,22 +162,14 @@ def _repair(state: _State, deadline: float) -> int | None:
             return moves
         if time.perf_counter() > deadline:
             return None
-        done = False
-        for c in bad:
-            models = _members(state, c)
-            if _gather(state, models, deadline):
+        tries = [(_members(state, c), others) for others in (False, True) for c in bad]
+        first = _members(state, bad[0])
+        tries += [(first | group, others) for group in reversed(fixed) for others in (False, True)]
+        for models, others in tries:
+            if _gather(state, models, deadline, others=others):
                 fixed.append(models)
-                done = True
                 break
-        if not done:
-            models = _members(state, bad[0])
-            for group in reversed(fixed):
-                union = models | group
-                if _gather(state, union, deadline):
-                    fixed.append(union)
-                    done = True
-                    break
-        if not done:
+        else:
             return None
         moves += 1
 

@@ -20,6 +20,9 @@ from sla_sea.allocator.incumbent import Incumbent, _attempt, _blocks
 from sla_sea.allocator.verify import traffic
 from sla_sea.model import Sla
 
+#: Below this many model-processor pairs one partition is enough (R-ROSACE, 90
+#: pairs, is repaired to its optimum; the pool would add 0.3 s to its 0.1-0.3 s).
+MIN_CELLS = 300
 #: (KaHIP preconfiguration, seed, share of the load bound's room), in the order tried.
 POOL = tuple(
     (mode, seed, room)

@@ -17,6 +17,7 @@ from sla_sea.allocator.adapter import solve_milp
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.incumbent import Incumbent, find_incumbent
 from sla_sea.allocator.outcome import MilpOutcome
+from sla_sea.allocator.pool import MIN_CELLS as POOL_MIN_CELLS
 from sla_sea.allocator.pool import pool_incumbent
 from sla_sea.allocator.problem import AllocationProblem
 from sla_sea.checker import check
@@ -88,7 +89,8 @@ def first_incumbent(
     methods = auto if opts.partitioner == "auto" else (opts.partitioner,)
     try:
         inc = None
-        if _pooled(opts) and not large:
+        cells = len(sla.models) * len(processors)
+        if _pooled(opts) and POOL_MIN_CELLS <= cells <= LARGE_CELLS:
             inc = pool_incumbent(sla, opts, processors, until)
         if inc is None:
             inc = find_incumbent(sla, opts, processors, until, methods)
