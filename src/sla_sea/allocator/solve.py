@@ -184,11 +184,10 @@ def _allocate_once(
         details["exact_search"] = f"skipped: more than {MAX_CELLS} model-processor pairs"
     loop = SearchLoop(problem, deadline, opts.mip_gap, solver, progress=progress)
     loop.best, loop.start, more = warm_start(sla, problem, inc, deadline, solver)
-    details.update(more)
-    loop.interrupted = bool(details.get("interrupted"))
+    loop.interrupted = bool(more.get("interrupted"))
     fresh = near is None and seed is None  # not a repair, not the second stage
     loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
-    details.update(improve(loop, opts, fresh=fresh))
+    details.update(more, **improve(loop, opts, fresh=fresh))
     if progress is not None:
         best = None if loop.best is None else loop.best.objective
         progress.update("exact search", best)
