@@ -52,7 +52,7 @@ def _check_both(sla: Sla) -> None:
     far = time.perf_counter() + 600
     single = find_incumbent(sla, opts, PROCS, far, ("kahip",))
     assert single is not None
-    pooled = [pool.pool_incumbent(sla, opts, PROCS, far) for _ in range(2)]
+    pooled = [pool.pool_incumbent(sla, opts, PROCS, far)[0] for _ in range(2)]
     assert pooled[0] is not None
     assert pooled[1] is not None
     assert pooled[0].sea == pooled[1].sea
@@ -85,3 +85,25 @@ def test_search_does_not_run_on_small_problems() -> None:
     opts = _options(sla)
     loop = SearchLoop(build_problem(sla, opts, PROCS), None, opts.mip_gap)
     assert neighbourhood.improve(loop, opts, fresh=True) == {}
+
+
+def test_ctrl_c_in_the_search_keeps_the_verified_mapping(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Ctrl-C during a sub-solve: the loop is marked interrupted and keeps its mapping."""
+    sla = _generated(40)
+    opts = _options(sla)
+    single = find_incumbent(sla, opts, PROCS, time.perf_counter() + 600, ("kahip",))
+    assert single is not None
+    problem = build_problem(sla, opts, PROCS)
+    loop = SearchLoop(problem, None, opts.mip_gap)
+    loop.best, loop.start, _ = warm_start(sla, problem, single, None, "highs")
+    before = loop.best
+
+    def interrupted(*_a: object, **_k: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(neighbourhood, "MIN_CELLS", 0)
+    monkeypatch.setattr(neighbourhood, "solve_milp", interrupted)
+    neighbourhood.improve(loop, opts, fresh=True)
+    assert loop.interrupted
+    assert loop.best is before
+    assert check(sla, loop.best.sea).ok

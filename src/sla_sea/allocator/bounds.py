@@ -51,9 +51,10 @@ def first_bound(  # noqa: PLR0917 - the run's pieces, handed over once
 
     The traffic bounds' figures go into ``details`` (``sdp_bound``,
     ``sdp_seconds``, ``sdp_status``; or ``pair_bound``, ``pair_seconds``);
-    Ctrl-C during either sets ``interrupted``.
+    Ctrl-C during either sets ``interrupted``; after one (``interrupted``
+    already set) no bound is computed.
     """
-    if not fresh:
+    if not fresh or details.get("interrupted"):
         return None
     if opts.objective == "balance":
         return balance_bound(sla, n_proc)

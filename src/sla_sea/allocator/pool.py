@@ -37,8 +37,10 @@ def pool_incumbent(
     opts: AllocationOptions,
     processors: tuple[str, ...],
     deadline: float,
-) -> Incumbent | None:
-    """The verified repaired partition of least traffic (None: no partition repaired).
+) -> tuple[Incumbent | None, bool]:
+    """``(the verified repaired partition of least traffic or None, interrupted)``.
+
+    Ctrl-C keeps the best mapping repaired so far (and says it was interrupted).
 
     Raises:
         MissingDependencyError: KaHIP is not installed.
@@ -46,18 +48,24 @@ def pool_incumbent(
     start = time.perf_counter()
     loads = [model_load(sla, m) for m in sla.model_names]
     best: tuple[int, Incumbent] | None = None
-    for mode, seed, room in POOL:
-        if time.perf_counter() > deadline:
-            break
-        blocks = _blocks(sla, opts, processors, loads, "kahip", seed=seed, mode=mode, room=room)
-        found = _attempt(sla, opts, processors, deadline=deadline, blocks=blocks, slack=None)
-        if found is None:
-            continue
-        sea, cut, moves = found
-        value = traffic(sla, sea)
-        if best is None or value < best[0]:
-            best = (value, Incumbent(sea, cut, moves, 0.0))
+    stopped = False
+    try:
+        for mode, seed, room in POOL:
+            if time.perf_counter() > deadline:
+                break
+            blocks = _blocks(
+                sla, opts, processors, loads, "kahip", seed=seed, mode=mode, room=room
+            )
+            found = _attempt(sla, opts, processors, deadline=deadline, blocks=blocks, slack=None)
+            if found is None:
+                continue
+            sea, cut, moves = found
+            value = traffic(sla, sea)
+            if best is None or value < best[0]:
+                best = (value, Incumbent(sea, cut, moves, 0.0))
+    except KeyboardInterrupt:
+        stopped = True
     if best is None:
-        return None
+        return None, stopped
     inc = best[1]
-    return Incumbent(inc.sea, inc.partition_cut, inc.moves, time.perf_counter() - start)
+    return Incumbent(inc.sea, inc.partition_cut, inc.moves, time.perf_counter() - start), stopped

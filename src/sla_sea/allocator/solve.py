@@ -184,9 +184,9 @@ def _allocate_once(
         details["exact_search"] = f"skipped: more than {MAX_CELLS} model-processor pairs"
     loop = SearchLoop(problem, deadline, opts.mip_gap, solver, progress=progress)
     loop.best, loop.start, more = warm_start(sla, problem, inc, deadline, solver)
-    loop.interrupted = bool(more.get("interrupted"))
     fresh = near is None and seed is None  # not a repair, not the second stage
     loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
+    loop.interrupted = bool(more.get("interrupted") or details.get("interrupted"))
     details.update(more, **improve(loop, opts, fresh=fresh))
     if progress is not None:
         best = None if loop.best is None else loop.best.objective

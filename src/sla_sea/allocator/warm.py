@@ -87,18 +87,20 @@ def first_incumbent(
     metis_first = large and opts.objective != "traffic"
     auto = ("metis", "kahip") if metis_first else ("kahip", "metis")
     methods = auto if opts.partitioner == "auto" else (opts.partitioner,)
+    inc, stopped = None, False
     try:
-        inc = None
         cells = len(sla.models) * len(processors)
         if _pooled(opts) and POOL_MIN_CELLS <= cells <= LARGE_CELLS:
-            inc = pool_incumbent(sla, opts, processors, until)
-        if inc is None:
+            inc, stopped = pool_incumbent(sla, opts, processors, until)
+        if inc is None and not stopped:
             inc = find_incumbent(sla, opts, processors, until, methods)
     except MissingDependencyError:
         return None, {"incumbent": "partitioner not installed"}
+    flag = {"interrupted": True} if stopped else {}
     if inc is None:
-        return None, {"incumbent": "none found"}
+        return None, {"incumbent": "none found", **flag}
     return inc, {
+        **flag,
         "incumbent": "found",
         "incumbent_seconds": inc.seconds,
         "partition_cut": inc.partition_cut,
