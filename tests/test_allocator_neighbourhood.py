@@ -68,7 +68,7 @@ def test_pool_and_search_never_worse_than_the_partition_and_deterministic(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     monkeypatch.setattr(pool, "POOL", pool.POOL[:3])
-    monkeypatch.setattr(neighbourhood, "FREE_SIZES", (8,))
+    monkeypatch.setattr(neighbourhood, "STAGES", ((2, 8),))
     monkeypatch.setattr(neighbourhood, "MIN_CELLS", 0)  # gen40 x 4 is 160 pairs
     _check_both(_generated(40))
 

@@ -7,10 +7,10 @@ solves it in seconds, from the current mapping as its start. Each proposal
 goes through the checker like any other (a violated constraint becomes the
 loop's cut, valid for the whole problem); a verified proposal of lower
 objective becomes the current mapping, and the next round starts from it.
-Processor pairs are tried by the dataflows between them, most first.
+Processor pairs, then triples, are tried by the dataflows among them, most first.
 
 Each sub-solve frees at most a few dozen models (those with the most dataflows
-across the pair) and runs to optimality: a node or time cap would make the
+among the group's processors) and runs to optimality: a node or time cap would make the
 answer depend on the machine's speed, and two processors' worth of models
 (about 25 on gen100) take HiGHS more than 30 s to prove. The deadline stays a
 safety net, which only a run that reaches it can feel.
@@ -21,6 +21,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from itertools import combinations
 from typing import Any
 
 from sla_sea.allocator.adapter import solve_milp
@@ -34,11 +35,15 @@ from sla_sea.allocator.warm import Best
 
 #: Seconds a sub-solve may take at most (a safety net; the node cap ends most first).
 SUB_SECONDS = 15.0
-#: Models freed per sub-solve at most (those with the most dataflows across the
-#: pair): the next size once no pair improves at the last one.
-FREE_SIZES = (20, 30)
+#: (processors, models freed at most) per stage: the models with the most
+#: dataflows among the group's processors are freed; the next stage starts when
+#: no group improves at the last one (measured: the triples took gen200 from 271
+#: to 270, and gave gen100 nothing).
+STAGES = ((2, 20), (2, 30), (3, 30))
+#: Groups of three processors or more tried per round (those with the most dataflows).
+GROUPS = 12
 #: Share of the time left the search may take (the exact search gets the rest).
-SHARE = 0.7
+SHARE = 0.85
 #: Without a time limit, the search stops after this many seconds at most.
 UNLIMITED = 60.0
 #: Below this many model-processor pairs the exact search alone is fast (R-ROSACE
@@ -47,14 +52,14 @@ MIN_CELLS = 300
 
 
 def _boundary(
-    problem: AllocationProblem, start: Sequence[float], pair: set[str], size: int
+    problem: AllocationProblem, start: Sequence[float], group: set[str], size: int
 ) -> set[str]:
-    """The models of ``pair`` with a dataflow to the other processor of the pair."""
+    """The ``size`` models of ``group`` with the most dataflows to another of its processors."""
     where = {m: p for (m, p), k in problem.x.items() if start[k] > 0.5}
     cross: dict[str, int] = {}
     for df in problem.sla.dataflows:
         a, b = where[df.producer], where[df.consumer]
-        if a != b and a in pair and b in pair:
+        if a != b and a in group and b in group:
             for m in (df.producer, df.consumer):
                 cross[m] = cross.get(m, 0) + 1
     rank = {m: i for i, m in enumerate(problem.sla.model_names)}
@@ -89,8 +94,11 @@ def _fixed(
     return replace(problem.milp, lower=lower, upper=upper)
 
 
-def _pairs(problem: AllocationProblem, start: Sequence[float]) -> list[tuple[str, str]]:
-    """Processor pairs by the dataflows between them (most first, ties by processor order)."""
+def _groups(problem: AllocationProblem, start: Sequence[float], size: int) -> list[tuple[str, ...]]:
+    """Groups of ``size`` processors by the dataflows among them (most first, ties by order).
+
+    Every pair; for larger groups only the first :data:`GROUPS`.
+    """
     where = {m: p for (m, p), k in problem.x.items() if start[k] > 0.5}
     rank = {p: i for i, p in enumerate(problem.processors)}
     count: dict[tuple[str, str], int] = {}
@@ -99,7 +107,13 @@ def _pairs(problem: AllocationProblem, start: Sequence[float]) -> list[tuple[str
         if a != b:
             key = (a, b) if rank[a] < rank[b] else (b, a)
             count[key] = count.get(key, 0) + 1
-    return sorted(count, key=lambda k: (-count[k], rank[k[0]], rank[k[1]]))
+    weight = {
+        group: sum(count.get(pair, 0) for pair in combinations(group, 2))
+        for group in combinations(problem.processors, size)
+    }
+    ranked = sorted(weight, key=lambda g: (-weight[g], [rank[p] for p in g]))
+    ranked = [g for g in ranked if weight[g] > 0]
+    return ranked if size == 2 else ranked[:GROUPS]
 
 
 def improve(loop: SearchLoop, opts: AllocationOptions, *, fresh: bool) -> dict[str, Any]:
@@ -107,7 +121,7 @@ def improve(loop: SearchLoop, opts: AllocationOptions, *, fresh: bool) -> dict[s
 
     It applies to a fresh ``traffic`` search with HiGHS from a completed
     incumbent on more than :data:`MIN_CELLS` model-processor pairs, and takes
-    at most :data:`SHARE` of the time left (it stops earlier when no pair
+    at most :data:`SHARE` of the time left (it stops earlier when no group
     improves). Ctrl-C keeps the best verified mapping (``loop.interrupted``).
     """
     problem = loop.problem
@@ -143,9 +157,11 @@ class _Search:
     solves: int = 0
 
     def run(self, deadline: float) -> None:
-        for size in FREE_SIZES:
+        for group, size in STAGES:
             while True:
-                found, start, solves = _round(self.problem, self.best, self.start, deadline, size)
+                found, start, solves = _round(
+                    self.problem, self.best, self.start, deadline, (group, size)
+                )
                 self.solves += solves
                 if found is None:
                     break
@@ -162,16 +178,17 @@ def _round(
     best: Best,
     start: tuple[float, ...],
     deadline: float,
-    size: int,
+    stage: tuple[int, int],
 ) -> tuple[Best | None, tuple[float, ...], int]:
-    """The first pair whose sub-solve improves on ``best``: ``(mapping or None, start, solves)``."""
+    """The first group whose sub-solve improves on ``best``: ``(mapping or None, start, n)``."""
     solves = 0
-    for pair in _pairs(problem, start):
+    group, size = stage
+    for procs in _groups(problem, start, group):
         now = time.perf_counter()
         if now >= deadline:
             break
         out = solve_milp(
-            _fixed(problem, start, set(pair), _boundary(problem, start, set(pair), size)),
+            _fixed(problem, start, set(procs), _boundary(problem, start, set(procs), size)),
             deadline=min(deadline, now + SUB_SECONDS),
             mip_gap=1e-6,
             start=start,
