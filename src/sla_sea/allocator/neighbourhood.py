@@ -30,7 +30,7 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.problem import AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
-from sla_sea.allocator.verify import verify
+from sla_sea.allocator.verify import traffic, verify
 from sla_sea.allocator.warm import Best
 
 #: Seconds a sub-solve may take at most (a safety net; the node cap ends most first).
@@ -201,6 +201,8 @@ def _round(
         if best.objective is None or out.objective >= best.objective - 1e-6:
             continue
         sea = decode(problem, out.values)
+        if traffic(problem.sla, sea) > traffic(problem.sla, best.sea):
+            continue  # the objective's tie-breaking terms never outweigh a dataflow: a safeguard
         verdict = verify(problem, sea)
         if verdict.errors:
             continue
