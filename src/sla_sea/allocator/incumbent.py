@@ -112,18 +112,28 @@ class _State:
         return [r.constraint.name for r in report.constraints if not r.ok]
 
 
-def _gather(state: _State, name: str, deadline: float) -> bool:
-    """Try to put a violated constraint's models on one processor; True if violations drop."""
+def _members(state: _State, name: str) -> set[str]:
+    """The models on a constraint's paths."""
     c = next(c for c in state.sla.constraints if c.name == name)
-    models = {
+    return {
         m
         for p in constraint_paths(state.sla, c)
         for df in p.hops
         for m in (df.producer, df.consumer)
     }
+
+
+def _gather(state: _State, models: set[str], deadline: float, *, others: bool = False) -> bool:
+    """Try to put ``models`` on one processor; True if the violations drop.
+
+    The hosts tried are the processors holding some of them, or (``others``)
+    the remaining ones.
+    """
     before = len(state.violated())
-    hosts = sorted({state.place[m] for m in models}, key=state.processors.index)
-    for host in hosts:
+    held = {state.place[m] for m in models}
+    for host in state.processors:
+        if (host in held) == others:
+            continue
         if time.perf_counter() > deadline:
             return False
         saved = dict(state.place)
@@ -133,6 +143,35 @@ def _gather(state: _State, name: str, deadline: float) -> bool:
             return True
         state.place = saved
     return False
+
+
+def _repair(state: _State, deadline: float) -> int | None:
+    """Gathers until every constraint holds: their count, or None (stuck or out of time).
+
+    Each violated constraint is gathered on a processor holding some of its
+    models; failing that, on another processor; failing that, together with
+    the models of a constraint gathered before (the most recent first): two
+    constraints sharing models often break each other when gathered apart
+    (measured on gen100: most failed repairs).
+    """
+    moves = 0
+    fixed: list[set[str]] = []
+    while True:
+        bad = state.violated()
+        if not bad:
+            return moves
+        if time.perf_counter() > deadline:
+            return None
+        tries = [(_members(state, c), others) for others in (False, True) for c in bad]
+        first = _members(state, bad[0])
+        tries += [(first | group, others) for group in reversed(fixed) for others in (False, True)]
+        for models, others in tries:
+            if _gather(state, models, deadline, others=others):
+                fixed.append(models)
+                break
+        else:
+            return None
+        moves += 1
 
 
 def _fit_loads(state: _State, keep: set[str]) -> bool:
@@ -241,18 +280,23 @@ def _blocks(
     processors: Sequence[str],
     loads: Sequence[float],
     method: str,
+    *,
+    seed: int = 1,
+    mode: str = "strong",
+    room: float = 0.7,
 ) -> tuple[list[int], int]:
+    """A partition and its cut; ``room``: the share of the load bound's room it may use."""
     from sla_sea.allocator.partition import edge_cut  # noqa: PLC0415
 
     total = sum(loads)
     k = len(processors)
     if opts.objective == "traffic" and opts.load_bound is not None and total > 0:
         # Some room under the bound: the repair gathers constraints' models.
-        imbalance = max(0.001, (opts.load_bound * k / total - 1) * 0.7)
+        imbalance = max(0.001, (opts.load_bound * k / total - 1) * room)
     else:
         imbalance = 0.01
     graph = dataflow_graph(sla, loads)
-    blocks = partition(graph, k, imbalance, method)
+    blocks = partition(graph, k, imbalance, method, seed, mode)
     return blocks, edge_cut(graph, blocks)
 
 
@@ -324,15 +368,8 @@ def _attempt(
         state.limit = max(state.proc_loads().values()) * slack
     if not _fit_loads(state, set()):
         return None
-    moves = 0
-    while True:
-        bad = state.violated()
-        if not bad:
-            break
-        if time.perf_counter() > deadline or not any(_gather(state, c, deadline) for c in bad):
-            return None
-        moves += 1
-    if not _nonempty(state):
+    moves = _repair(state, deadline)
+    if moves is None or not _nonempty(state):
         return None
     moves += _improve(state, deadline)
     rank = {m: i for i, m in enumerate(models)}

@@ -47,6 +47,29 @@ class SearchLoop:
     primary_bound: float | None = None
     progress: Progress | None = None
 
+    def final_gap(self, status: str, value: float) -> float | None:
+        """The verified mapping's gap against the best bound known.
+
+        Two gaps are valid: the MILP objective's (with its tie-break terms) against
+        the best bound, and the primary objective's (``value``, what is reported)
+        against a bound on the primary alone; the smaller is the tighter statement.
+        ``value`` stands in for the MILP objective when no solve evaluated the
+        mapping (the partitioner alone).
+        """
+        last = self.last
+        if status == OPTIMAL:
+            return last.gap if last is not None and last.gap is not None else 0.0
+        best = self.best
+        if best is None:
+            return None
+        gaps = []
+        if self.bound is not None:
+            obj = value if best.objective is None else best.objective
+            gaps.append(max(0.0, obj - self.bound) / max(abs(obj), 1e-9))
+        if self.primary_bound is not None:
+            gaps.append(max(0.0, value - self.primary_bound) / max(abs(value), 1e-9))
+        return min(gaps, default=None)
+
     def remaining(self) -> float | None:
         return None if self.deadline is None else self.deadline - time.perf_counter()
 

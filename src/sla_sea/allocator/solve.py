@@ -21,6 +21,7 @@ from sla_sea.allocator.explain import explain as explain_conflict
 from sla_sea.allocator.explain import phrase
 from sla_sea.allocator.incumbent import Incumbent
 from sla_sea.allocator.loop import SearchLoop
+from sla_sea.allocator.neighbourhood import improve
 from sla_sea.allocator.problem import (
     AllocationError,
     build_problem,
@@ -44,29 +45,6 @@ from sla_sea.report import Report
 #: Above this many model-processor pairs (with a time limit and a verified
 #: incumbent), the exact search is skipped: gen1000 x 16 is 16 000.
 MAX_CELLS = LARGE_CELLS
-
-def _final_gap(status: str, loop: SearchLoop, value: float) -> float | None:
-    """The verified mapping's gap against the best bound known.
-
-    Two gaps are valid: the MILP objective's (with its tie-break terms) against
-    the best bound, and the primary objective's (``value``, what is reported)
-    against a bound on the primary alone; the smaller is the tighter statement.
-    ``value`` stands in for the MILP objective when no solve evaluated the
-    mapping (the partitioner alone).
-    """
-    last = loop.last
-    if status == OPTIMAL:
-        return last.gap if last is not None and last.gap is not None else 0.0
-    best = loop.best
-    if best is None:
-        return None
-    gaps = []
-    if loop.bound is not None:
-        obj = value if best.objective is None else best.objective
-        gaps.append(max(0.0, obj - loop.bound) / max(abs(obj), 1e-9))
-    if loop.primary_bound is not None:
-        gaps.append(max(0.0, value - loop.primary_bound) / max(abs(value), 1e-9))
-    return min(gaps, default=None)
 
 
 def _processors(opts: AllocationOptions, near: Sea | None) -> tuple[str, ...]:
@@ -158,6 +136,22 @@ def _repair_options(opts: AllocationOptions, near: Sea) -> AllocationOptions:
     )
 
 
+def _exact_solver(
+    opts: AllocationOptions,
+    timed_incumbent: bool,
+    sla: Sla,
+    processors: tuple[str, ...],
+    details: dict[str, Any],
+) -> str:
+    """The solver of the exact search: none on a large system with a verified incumbent."""
+    if timed_incumbent and len(sla.models) * len(processors) > MAX_CELLS:
+        # One HiGHS call on such a MILP overshoots a minute-scale limit several
+        # times over (docs/allocation.md): keep the verified incumbent instead.
+        details["exact_search"] = f"skipped: more than {MAX_CELLS} model-processor pairs"
+        return "none"
+    return opts.solver
+
+
 def _allocate_once(
     sla: Sla,
     opts: AllocationOptions,
@@ -183,19 +177,14 @@ def _allocate_once(
     problem = build_problem(sla, opts, processors, near=near)
     exact_names = tuple(e.constraint.name for e in problem.encodings if e.exact)
     lazy_names = tuple(e.constraint.name for e in problem.encodings if not e.exact)
-    solver = opts.solver
-    if inc is not None and deadline is not None and len(sla.models) * len(processors) > MAX_CELLS:
-        # One HiGHS call on such a MILP overshoots a minute-scale limit several
-        # times over (docs/allocation.md): keep the verified incumbent instead.
-        solver = "none"
-        details["exact_search"] = f"skipped: more than {MAX_CELLS} model-processor pairs"
+    solver = _exact_solver(opts, inc is not None and deadline is not None, sla, processors, details)
     loop = SearchLoop(problem, deadline, opts.mip_gap, solver, progress=progress)
     loop.best, loop.start, more = warm_start(sla, problem, inc, deadline, solver)
-    details.update(more)
-    loop.interrupted = bool(details.get("interrupted"))
     fresh = near is None and seed is None  # not a repair, not the second stage
-    loop.bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
-    loop.primary_bound = loop.bound
+    bound = first_bound(sla, opts, len(processors), deadline, details, progress, fresh)
+    loop.bound = loop.primary_bound = bound
+    loop.interrupted = bool(more.get("interrupted") or details.get("interrupted"))
+    details.update(more, **improve(loop, opts, fresh=fresh))
     if progress is not None:
         best = None if loop.best is None else loop.best.objective
         progress.update("exact search", best)
@@ -233,7 +222,7 @@ def _allocate_once(
             sea=sea,
             report=report,
             objective_value=value,
-            gap=_final_gap(status, loop, value),
+            gap=loop.final_gap(status, value),
             message=_note(status, loop, solver),
             moves=moves(near, sea) if near is not None else (),
             distance=rd,
@@ -317,8 +306,6 @@ def _no_mapping(  # noqa: PLR0917 - the run's pieces, handed over once
         conflict_minimal=found.minimal,
         message=phrase(found, opts, len(processors)),
     )
-
-
 
 
 def _feasible(

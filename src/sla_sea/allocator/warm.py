@@ -17,6 +17,8 @@ from sla_sea.allocator.adapter import solve_milp
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.incumbent import Incumbent, find_incumbent
 from sla_sea.allocator.outcome import MilpOutcome
+from sla_sea.allocator.pool import MIN_CELLS as POOL_MIN_CELLS
+from sla_sea.allocator.pool import pool_incumbent
 from sla_sea.allocator.problem import AllocationProblem
 from sla_sea.checker import check
 from sla_sea.model import Sea, Sla
@@ -85,18 +87,39 @@ def first_incumbent(
     metis_first = large and opts.objective != "traffic"
     auto = ("metis", "kahip") if metis_first else ("kahip", "metis")
     methods = auto if opts.partitioner == "auto" else (opts.partitioner,)
+    inc, stopped = None, False
     try:
-        inc = find_incumbent(sla, opts, processors, until, methods)
+        cells = len(sla.models) * len(processors)
+        if _pooled(opts) and POOL_MIN_CELLS <= cells <= LARGE_CELLS:
+            inc, stopped = pool_incumbent(sla, opts, processors, until)
+        if inc is None and not stopped:
+            inc = find_incumbent(sla, opts, processors, until, methods)
     except MissingDependencyError:
         return None, {"incumbent": "partitioner not installed"}
+    flag = {"interrupted": True} if stopped else {}
     if inc is None:
-        return None, {"incumbent": "none found"}
+        return None, {"incumbent": "none found", **flag}
     return inc, {
+        **flag,
         "incumbent": "found",
         "incumbent_seconds": inc.seconds,
         "partition_cut": inc.partition_cut,
         "incumbent_sea": inc.sea,
     }
+
+
+def _pooled(opts: AllocationOptions) -> bool:
+    """Whether several partitions are repaired (``pool.py``): ``traffic`` under a load bound.
+
+    Not with a requirement the partitioners ignore (``find_incumbent`` returns None then too).
+    """
+    if opts.pinned or opts.together or opts.apart or opts.timesteps:
+        return False
+    return (
+        opts.objective == "traffic"
+        and opts.load_bound is not None
+        and opts.partitioner in ("auto", "kahip")
+    )
 
 
 def warm_start(
