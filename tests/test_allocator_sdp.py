@@ -191,7 +191,8 @@ class TestInAllocate:
     def test_output_shows_both_bounds(self, rrosace_traffic: AllocationResult) -> None:
         (line,) = _bounds(rrosace_traffic)
         own = rrosace_traffic.details["solver_bound"]
-        assert line.startswith(f"bounds: solver {own:.4g}, semidefinite 7 (")
+        want = f"bounds: solver {own:.4g} (with the tie-break terms), semidefinite 7 ("
+        assert line.startswith(want)
 
     def test_runs_only_when_asked_and_useful(self) -> None:
         sla = load_sla(str(RR))

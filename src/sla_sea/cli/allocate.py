@@ -233,8 +233,10 @@ def _bounds(result: Any) -> tuple[str, ...]:
             own = result.details.get("solver_bound")
             shown = "-" if own is None else f"{own:.4g}"
             secs = result.details.get(f"{key}_seconds", 0.0)
-            line = f"bounds: solver {shown}, {name} {value:g} ({secs:.2f} s)"
-            return (f"{line}; gap against the larger",)
+            # The solver's bound is on the MILP objective, whose tie-break terms
+            # (below one unit) can put it above the value: say so, or it reads wrong.
+            line = f"bounds: solver {shown} (with the tie-break terms)"
+            return (f"{line}, {name} {value:g} ({secs:.2f} s)",)
     return ()
 
 
