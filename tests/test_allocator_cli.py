@@ -120,9 +120,10 @@ class TestProgress:
         p = Progress(io.StringIO(), live=False)
         p.update("exact search", 170.0, 17.0)
         line = p.line()
-        assert "best verified      170" in line
-        assert "bound       17" in line
+        assert "best     170" in line
+        assert "bound      17" in line
         assert "gap  90.0%" in line
+        assert line.endswith("  exact search")
 
     def test_not_a_terminal_prints_only_the_summary(
         self, capsys: pytest.CaptureFixture[str]

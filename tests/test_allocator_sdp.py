@@ -237,7 +237,7 @@ def test_progress_line_shows_the_semidefinite_bound() -> None:
     p.update("exact search", 170.0, 14.8)
     p.set_sdp(124.0)
     line = p.line()
-    assert "bound      124 (sdp 124)" in line
+    assert "bound     124 (sdp 124)" in line
     assert "gap  27.1%" in line
     assert math.isclose(p.bound or 0.0, 124.0)
 

@@ -16,7 +16,7 @@ from sla_sea.allocator.outcome import RESERVE, MilpOutcome
 from sla_sea.allocator.problem import AllocationError, AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.result import ERROR, FEASIBLE, INFEASIBLE, OPTIMAL, UNKNOWN
-from sla_sea.allocator.verify import Verdict, structural_problems, verify
+from sla_sea.allocator.verify import Verdict, primary_value, structural_problems, verify
 from sla_sea.allocator.warm import Best
 from sla_sea.model import Sea
 from sla_sea.report import Report
@@ -69,6 +69,18 @@ class SearchLoop:
         if self.primary_bound is not None:
             gaps.append(max(0.0, value - self.primary_bound) / max(abs(value), 1e-9))
         return min(gaps, default=None)
+
+    def shown(self, best: Best | None = None) -> float | None:
+        """The primary value of ``best`` (default: the best so far), for the progress line.
+
+        The MILP objective adds tie-break terms (``154.072`` for a traffic of 154):
+        the line shows what the user asked to minimise.
+        """
+        best = best or self.best
+        if best is None:
+            return None
+        p = self.problem
+        return primary_value(p.sla, best.sea, p.options.objective, p.near)
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else self.deadline - time.perf_counter()
@@ -157,8 +169,7 @@ class SearchLoop:
             self.solver_bound = max(out.bound, 0.0, self.solver_bound or 0.0)
             self.bound = max(self.solver_bound, self.bound or 0.0)
         if self.progress is not None:
-            best = None if self.best is None else self.best.objective
-            self.progress.update(f"exact search ({self.solves} solves)", best, self.bound)
+            self.progress.update(f"exact search ({self.solves} solves)", self.shown(), self.bound)
 
     def _verify(self, sea: Sea) -> Verdict | None:
         """The checker's verdict on a proposal; None when interrupted.

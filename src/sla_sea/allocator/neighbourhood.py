@@ -30,7 +30,7 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.problem import AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
-from sla_sea.allocator.verify import traffic, verify
+from sla_sea.allocator.verify import primary_value, traffic, verify
 from sla_sea.allocator.warm import Best
 
 #: Seconds a sub-solve may take at most (a safety net; the node cap ends most first).
@@ -135,7 +135,7 @@ def improve(loop: SearchLoop, opts: AllocationOptions, *, fresh: bool) -> dict[s
     left = loop.remaining()
     deadline = t0 + (UNLIMITED if left is None else max(0.0, left) * SHARE)
     if loop.progress is not None:
-        loop.progress.update("neighbourhood search", best.objective, loop.bound)
+        loop.progress.update("neighbourhood search", loop.shown(best), loop.bound)
     state = _Search(problem, best, start, loop.progress, loop.bound)
     try:
         state.run(deadline)
@@ -168,7 +168,9 @@ class _Search:
                 self.best, self.start = found, start
                 if self.progress is not None:
                     phase = f"neighbourhood search ({self.solves} solves)"
-                    self.progress.update(phase, found.objective, self.bound)
+                    p = self.problem
+                    shown = primary_value(p.sla, found.sea, p.options.objective, p.near)
+                    self.progress.update(phase, shown, self.bound)
             if time.perf_counter() >= deadline:
                 return
 

@@ -9,6 +9,7 @@ non-terminal, or with ``--quiet``, nothing is drawn.
 
 from __future__ import annotations
 
+import shutil
 import threading
 import time
 from typing import TextIO
@@ -54,9 +55,10 @@ class Progress:
         if best is not None and bound is not None:
             gap = f"{max(0.0, best - bound) / max(abs(best), 1e-9):.1%}"
         extra = "" if sdp is None else f" (sdp {sdp:.4g})"
+        # The figures first and the phase last: a narrow terminal cuts the phase,
+        # never the gap.
         return (
-            f"{elapsed:6.1f} s  {phase:<22} best verified {shown:>8}  bound {low:>8}{extra}"
-            f"  gap {gap:>6}"
+            f"{elapsed:6.1f} s  best {shown:>7}  bound {low:>7}{extra}  gap {gap:>6}  {phase}"
         )
 
     def __enter__(self) -> Progress:
@@ -74,7 +76,10 @@ class Progress:
 
     def _tick(self) -> None:
         while not self._stop.wait(0.5):
-            text = self.line()
-            self._width = max(self._width, len(text))
+            # A line longer than the terminal wraps, and "\r" then redraws only
+            # its last row: cut it to the width, read again at each tick (resizes).
+            cols = shutil.get_terminal_size(fallback=(120, 24)).columns
+            text = self.line()[: max(cols - 1, 20)]
+            self._width = min(max(self._width, len(text)), max(cols - 1, 20))
             self.stream.write("\r" + text.ljust(self._width))
             self.stream.flush()

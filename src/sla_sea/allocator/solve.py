@@ -37,7 +37,7 @@ from sla_sea.allocator.result import (
     UNKNOWN,
     AllocationResult,
 )
-from sla_sea.allocator.verify import max_load, traffic
+from sla_sea.allocator.verify import max_load, primary_value, traffic
 from sla_sea.allocator.warm import LARGE_CELLS, first_incumbent, warm_start
 from sla_sea.model import Constraint, Sea, Sla
 from sla_sea.report import Report
@@ -61,17 +61,6 @@ def _processors(opts: AllocationOptions, near: Sea | None) -> tuple[str, ...]:
             names.append(cand)
         k += 1
     return tuple(names)
-
-
-def primary_value(sla: Sla, sea: Sea, objective: str, near: Sea | None) -> float:
-    """The objective's primary value on ``sea`` (what the user asked to minimise)."""
-    if near is not None:
-        return float(distance(near, sea).moves)
-    if objective == "traffic":
-        return float(traffic(sla, sea))
-    if objective == "balance":
-        return max_load(sla, sea)
-    return float(len(sea.processors))
 
 
 def allocate_with(
@@ -186,8 +175,7 @@ def _allocate_once(
     loop.interrupted = bool(more.get("interrupted") or details.get("interrupted"))
     details.update(more, **improve(loop, opts, fresh=fresh))
     if progress is not None:
-        best = None if loop.best is None else loop.best.objective
-        progress.update("exact search", best)
+        progress.update("exact search", loop.shown())
     objective = "repair" if near is not None else opts.objective
 
     def result(status: str, **kw: Any) -> AllocationResult:

@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 
 from sla_sea.allocator.encoding import NoGood, constraint_hops, model_load
 from sla_sea.allocator.problem import AllocationProblem
+from sla_sea.allocator.repair import distance
 from sla_sea.checker import check
 from sla_sea.model import Sea, Sla
 from sla_sea.report import Report
@@ -103,3 +104,14 @@ def structural_problems(problem: AllocationProblem, sea: Sea) -> list[str]:
         if p in names and sea.processor(p).timestep != t:
             out.append(f"timestep of `{p}` is not {t}")
     return out
+
+
+def primary_value(sla: Sla, sea: Sea, objective: str, near: Sea | None) -> float:
+    """The objective's primary value on ``sea`` (what the user asked to minimise)."""
+    if near is not None:
+        return float(distance(near, sea).moves)
+    if objective == "traffic":
+        return float(traffic(sla, sea))
+    if objective == "balance":
+        return max_load(sla, sea)
+    return float(len(sea.processors))
