@@ -16,7 +16,7 @@ from sla_sea.allocator.outcome import RESERVE, MilpOutcome
 from sla_sea.allocator.problem import AllocationError, AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.result import ERROR, FEASIBLE, INFEASIBLE, OPTIMAL, UNKNOWN
-from sla_sea.allocator.verify import Verdict, primary_value, structural_problems, verify
+from sla_sea.allocator.verify import Verdict, problem_value, structural_problems, verify
 from sla_sea.allocator.warm import Best
 from sla_sea.model import Sea
 from sla_sea.report import Report
@@ -77,10 +77,7 @@ class SearchLoop:
         the line shows what the user asked to minimise.
         """
         best = best or self.best
-        if best is None:
-            return None
-        p = self.problem
-        return primary_value(p.sla, best.sea, p.options.objective, p.near)
+        return None if best is None else problem_value(self.problem, best.sea)
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else self.deadline - time.perf_counter()

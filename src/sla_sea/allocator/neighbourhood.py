@@ -30,7 +30,7 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.problem import AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
-from sla_sea.allocator.verify import primary_value, traffic, verify
+from sla_sea.allocator.verify import problem_value, traffic, verify
 from sla_sea.allocator.warm import Best
 
 #: Seconds a sub-solve may take at most (a safety net; the node cap ends most first).
@@ -168,8 +168,7 @@ class _Search:
                 self.best, self.start = found, start
                 if self.progress is not None:
                     phase = f"neighbourhood search ({self.solves} solves)"
-                    p = self.problem
-                    shown = primary_value(p.sla, found.sea, p.options.objective, p.near)
+                    shown = problem_value(self.problem, found.sea)
                     self.progress.update(phase, shown, self.bound)
             if time.perf_counter() >= deadline:
                 return

@@ -115,3 +115,8 @@ def primary_value(sla: Sla, sea: Sea, objective: str, near: Sea | None) -> float
     if objective == "balance":
         return max_load(sla, sea)
     return float(len(sea.processors))
+
+
+def problem_value(problem: AllocationProblem, sea: Sea) -> float:
+    """:func:`primary_value` of ``sea`` for ``problem``'s objective (the progress line's)."""
+    return primary_value(problem.sla, sea, problem.options.objective, problem.near)
