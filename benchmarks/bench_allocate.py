@@ -28,7 +28,7 @@ from pathlib import Path as FsPath
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.solve import allocate_with
 from sla_sea.allocator.verify import max_load, traffic
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.model import Sla
 
 ROOT = FsPath(__file__).resolve().parent.parent

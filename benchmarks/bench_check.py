@@ -60,7 +60,7 @@ def bench_rrosace(runs: int) -> list[dict[str, object]]:
 def _one(models: int, processors: int, constraints: int, periods: str) -> dict[str, object]:
     from generate import generate
 
-    from sla_sea.checker import check
+    from sla_sea.analysis.checker import check
     from sla_sea.loader import load_sea_text, load_sla_text
 
     lat = constraints * 7 // 10

@@ -3,9 +3,9 @@
 Usage: ``python benchmarks/bench_coincidence.py [--budget 30]``.
 
 The baseline is the contract taken literally: enumerate every simple path
-(:func:`sla_sea.graph.simple_paths`), trace each one (``Chain``) at every
+(:func:`sla_sea.analysis.graph.simple_paths`), trace each one (``Chain``) at every
 steady consumer instance, and collect the distinct origins. The fast side is
-:func:`sla_sea.coincidence.check_coincidence`. Both run in the same process on
+:func:`sla_sea.analysis.coincidence.check_coincidence`. Both run in the same process on
 the same meshes, deeper and deeper, until the baseline exceeds ``--budget``
 seconds; their verdicts are compared, and the ratio is measured there. Then the
 fast side alone runs on meshes of 1,000 models (10^62 paths and more).
@@ -24,11 +24,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from generate import generate
 
-from sla_sea.coincidence import CoincidenceResult, check_coincidence
-from sla_sea.graph import simple_paths
+from sla_sea.analysis.coincidence import CoincidenceResult, check_coincidence
+from sla_sea.analysis.graph import simple_paths
+from sla_sea.analysis.pathdag import path_dag
 from sla_sea.loader import load_sea_text, load_sla_text
 from sla_sea.model import CoincidenceConstraint, Sea, Sla
-from sla_sea.pathdag import path_dag
 from sla_sea.semantics.chain import Chain
 from sla_sea.semantics.clock import hyperperiod
 

@@ -21,9 +21,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from sla_sea.engines.implementation import build_implementations, load_module  # noqa: E402
 from sla_sea.engines.inprocess import simulate  # noqa: E402
 from sla_sea.engines.mosaik_engine import simulate_mosaik  # noqa: E402
-from sla_sea.implementation import build_implementations, load_module  # noqa: E402
 from sla_sea.loader import load_sea, load_sla  # noqa: E402
 
 

@@ -22,9 +22,9 @@ import time
 from pathlib import Path
 
 from sla_sea import load_sea, load_sla
+from sla_sea.engines.implementation import build_implementations, load_module
 from sla_sea.engines.inprocess import simulate
-from sla_sea.fmu_runtime import close_all, with_fmus
-from sla_sea.implementation import build_implementations, load_module
+from sla_sea.fmi.runtime import close_all, with_fmus
 
 ROOT = Path(__file__).resolve().parent.parent
 EX = ROOT / "examples" / "rrosace"

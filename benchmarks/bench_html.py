@@ -26,11 +26,11 @@ sys.path[:0] = [str(ROOT), str(ROOT / "src"), str(ROOT / "benchmarks")]
 from generate import generate  # noqa: E402
 from tests.browser import Browser, ensure_chromium  # noqa: E402
 
+from sla_sea.analysis.checker import CheckOptions, check  # noqa: E402
 from sla_sea.app import run_check  # noqa: E402
-from sla_sea.checker import CheckOptions, check  # noqa: E402
 from sla_sea.loader import load_sea_text, load_sla_text  # noqa: E402
+from sla_sea.outcome import Outcome  # noqa: E402
 from sla_sea.render import html as html_render  # noqa: E402
-from sla_sea.render.outcome import Outcome  # noqa: E402
 
 TIMING = (
     "(() => { const n = performance.getEntriesByType('navigation')[0];"

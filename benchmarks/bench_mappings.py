@@ -37,7 +37,7 @@ from sla_sea.allocator.partition import (  # noqa: E402
     partition,
 )
 from sla_sea.allocator.verify import traffic  # noqa: E402
-from sla_sea.checker import check  # noqa: E402
+from sla_sea.analysis.checker import check  # noqa: E402
 
 
 def blocks_of(  # noqa: PLR0917 - the partition's knobs

@@ -21,7 +21,7 @@ from sla_sea.allocator.encoding import model_load
 from sla_sea.allocator.incumbent import find_incumbent
 from sla_sea.allocator.partition import dataflow_graph, edge_cut, partition
 from sla_sea.allocator.verify import max_load, traffic
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 
 
 def main() -> None:

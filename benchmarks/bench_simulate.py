@@ -14,8 +14,8 @@ import time
 from pathlib import Path
 
 from sla_sea import load_sea, load_sla
+from sla_sea.engines.implementation import build_implementations, load_module
 from sla_sea.engines.inprocess import simulate
-from sla_sea.implementation import build_implementations, load_module
 
 ROOT = Path(__file__).resolve().parent.parent
 EX = ROOT / "examples" / "rrosace"

@@ -32,7 +32,7 @@ from sla_sea.allocator.encoding import model_load
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.problem import build_problem
 from sla_sea.allocator.solve import allocate_with
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 
 ROOT = FsPath(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))

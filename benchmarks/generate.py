@@ -29,7 +29,7 @@ import random
 from math import gcd
 from pathlib import Path
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.model import (
     CoincidenceConstraint,
     Constraint,

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 from matplotlib.patches import Rectangle
 
 from sla_sea import chain_metrics, load_sea_text, load_sla_text
-from sla_sea.chains import JobChain
+from sla_sea.analysis.chains import JobChain
 from sla_sea.model import Path as ChainPath
 
 MODEL = """

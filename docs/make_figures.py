@@ -92,7 +92,7 @@ def draw(fig_spec: Figure) -> Any:
     if "constraint" in options:
         options["constraints"] = options.pop("constraint")
     report = sla_sea.check(sla, sea)
-    return sla_sea.Timeline(sla, sea, report=report).plot(**options)
+    return sla_sea.plot_timeline(sla_sea.Timeline(sla, sea, report=report), **options)
 
 
 def drawn_text(fig: Any) -> dict[str, Any]:
@@ -109,7 +109,7 @@ def drawn_text(fig: Any) -> dict[str, Any]:
 
 
 def manifest_entry(fig_spec: Figure) -> tuple[dict[str, Any], bytes]:
-    from sla_sea.plot import figure_bytes  # noqa: PLC0415
+    from sla_sea.pictures.plot import figure_bytes  # noqa: PLC0415
 
     fig = draw(fig_spec)
     png = figure_bytes(fig, "png")

@@ -20,7 +20,7 @@ from pathlib import Path as FsPath
 import atheris
 
 with atheris.instrument_imports():
-    from sla_sea.checker import check
+    from sla_sea.analysis.checker import check
     from sla_sea.diagnostics import LoadError
     from sla_sea.loader import load_sea_text, load_sla_text
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from sla_sea.implementation import Implementation
+from sla_sea.engines.implementation import Implementation
 from sla_sea.model import Sla, Value
 
 

@@ -6,7 +6,7 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.model import (
     Dataflow,
     LatencyConstraint,

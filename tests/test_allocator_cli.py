@@ -10,7 +10,7 @@ import pytest
 
 from sla_sea import load_sla
 from sla_sea.allocator.progress import Progress
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.loader import load_sea
 from sla_sea.model import LatencyConstraint, Path, Sla
 

@@ -22,7 +22,7 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.problem import build_problem
 from sla_sea.allocator.verify import traffic
 from sla_sea.allocator.warm import warm_start
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.model import Sea, Sla
 from tests.test_allocator import _generated
 

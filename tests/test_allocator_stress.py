@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 
 from sla_sea import load_sla
-from sla_sea.checker import is_valid
+from sla_sea.analysis.checker import is_valid
 
 cp = pytest.importorskip("cvxpy")
 

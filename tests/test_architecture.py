@@ -1,8 +1,10 @@
 """The shape of ``src/sla_sea``: no import cycle, no god module, no long function.
 
-The import graph is built from the AST, function-level imports included
-(an import inside a function is still a dependency: it only runs later).
-Imports under ``if TYPE_CHECKING:`` are not edges: they never run.
+The import graph is built from the AST, function-level imports and imports
+under ``if TYPE_CHECKING:`` included: an import inside a function is still a
+dependency (it only runs later), and a type-level import is a design
+dependency (a module that names another's types knows it) even though it
+never runs.
 A package's ``__init__`` runs before its submodules, but that is an edge only
 when a submodule imports a name from it (a package that re-exports its
 submodules is not a cycle). The
@@ -41,22 +43,11 @@ def _modules() -> dict[str, Path]:
     return found
 
 
-def _is_type_checking(node: ast.If) -> bool:
-    test = node.test
-    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
-        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
-    )
-
-
 def _imported(tree: ast.AST, module: str, is_package: bool, modules: set[str]) -> set[str]:
-    """Every module name an import statement of ``tree`` may load (TYPE_CHECKING aside)."""
+    """Every module name an import statement of ``tree`` names (TYPE_CHECKING included)."""
     found: set[str] = set()
 
     def visit(node: ast.AST) -> None:
-        if isinstance(node, ast.If) and _is_type_checking(node):
-            for child in node.orelse:
-                visit(child)
-            return
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -78,7 +69,7 @@ def _imported(tree: ast.AST, module: str, is_package: bool, modules: set[str]) -
 
 
 def import_graph() -> dict[str, set[str]]:
-    """Module -> the package's modules it imports (at any level, TYPE_CHECKING aside)."""
+    """Module -> the package's modules it imports (at any level, TYPE_CHECKING included)."""
     modules = _modules()
     graph: dict[str, set[str]] = {}
     for name, path in modules.items():
@@ -126,12 +117,14 @@ def test_find_cycle_finds_a_known_cycle() -> None:
     assert find_cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
 
 
-def test_graph_sees_function_level_imports() -> None:
-    """``Report.to_dict`` imports the JSON contract inside the method: that is an edge."""
+def test_graph_sees_function_and_type_level_imports() -> None:
+    """An import inside a function and one under ``TYPE_CHECKING`` are both edges."""
     graph = import_graph()
-    assert "sla_sea.render.json" in graph["sla_sea.report"]
-    # ... and a TYPE_CHECKING import is not: render.json names Report only for mypy.
-    assert "sla_sea.report" not in graph["sla_sea.render.json"]
+    # cli/check.py imports the renderers' registry inside a function.
+    assert "sla_sea.render" in graph["sla_sea.cli.check"]
+    # render/protocol.py names nothing but Outcome at run time; outcome.py names
+    # Report only for mypy, and that is an edge too.
+    assert "sla_sea.analysis.report" in graph["sla_sea.outcome"]
 
 
 def test_nothing_imports_the_facade() -> None:
@@ -152,15 +145,46 @@ def test_no_import_cycle() -> None:
     assert cycle is None, " -> ".join(cycle or ())
 
 
+def _reach(graph: dict[str, set[str]], start: str) -> set[str]:
+    seen: set[str] = set()
+    todo = [start]
+    while todo:
+        for nxt in graph[todo.pop()] - seen:
+            seen.add(nxt)
+            todo.append(nxt)
+    return seen
+
+
 def test_report_is_data() -> None:
-    """``Report`` imports nothing that draws or renders, at any level."""
-    edges = import_graph()["sla_sea.report"]
-    assert not {e for e in edges if e.startswith(("sla_sea.timeline", "sla_sea.plot"))}
-    assert not {e for e in edges if e.startswith("sla_sea.render") and e not in RENDER_CONTRACT}
+    """``Report`` reaches nothing that draws, renders or runs a command, at any level."""
+    reached = _reach(import_graph(), "sla_sea.analysis.report")
+    assert not {
+        m for m in reached if m.startswith(("sla_sea.pictures", "sla_sea.render", "sla_sea.cli"))
+    }
 
 
-#: Report's table views read the JSON contract; that module never imports Report at run time.
-RENDER_CONTRACT = {"sla_sea.render", "sla_sea.render.json"}
+def test_renderers_know_no_command_line() -> None:
+    """No renderer imports the CLI: exit codes live below both (``sla_sea.outcome``)."""
+    graph = import_graph()
+    offenders = {
+        f"{m} -> {e}"
+        for m, edges in graph.items()
+        if m.startswith("sla_sea.render")
+        for e in edges
+        if e.startswith("sla_sea.cli")
+    }
+    assert not offenders, sorted(offenders)
+
+
+#: Modules that may sit directly in ``src/sla_sea`` (besides ``__init__`` and ``__main__``):
+#: the base layer, the input façade and the application layer. Everything else
+#: belongs to the package of its pipeline stage.
+MAX_LOOSE = 10
+
+
+def test_the_tree_shows_the_pipeline() -> None:
+    loose = sorted(p.stem for p in PACKAGE.glob("*.py") if p.stem not in ("__init__", "__main__"))
+    assert len(loose) <= MAX_LOOSE, loose
 
 
 def _allow_list() -> dict[str, str]:

@@ -27,10 +27,10 @@ import json
 import pytest
 
 from sla_sea import chain_metrics, check, load_sea_text, load_sla_text
-from sla_sea.chains import ChainMetrics, forward_chain
+from sla_sea.analysis.chains import ChainMetrics, forward_chain
+from sla_sea.analysis.latency import path_latency
 from sla_sea.cli import check_main
 from sla_sea.diagnostics import LoadError
-from sla_sea.latency import path_latency
 from sla_sea.model import Sea, Sla
 
 

@@ -15,7 +15,7 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.checker import CheckOptions, check
+from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, LoadError
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text

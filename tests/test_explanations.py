@@ -10,11 +10,12 @@ from __future__ import annotations
 import pytest
 
 from sla_sea import check, load_sea_text, load_sla_text
+from sla_sea.analysis.hints import Move, apply_move
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.diagnostics import Diagnostic
-from sla_sea.hints import Move, apply_move
 from sla_sea.loader import LoadError
 from sla_sea.model import Sea, Sla
-from sla_sea.report import LatencyResult, Report
 
 FIVE = """
 sla: five

@@ -1,4 +1,4 @@
-"""FMUs as model implementations (``sla_sea.fmu_runtime``, ``sla simulate --fmus``).
+"""FMUs as model implementations (``sla_sea.fmi.runtime``, ``sla simulate --fmus``).
 
 Laws:
 - an FMI 2.0 and an FMI 3.0 FMU run one ``doStep(t, period)`` per instance, see
@@ -26,9 +26,9 @@ import pytest
 pytest.importorskip("fmpy")
 
 from sla_sea.cli import main as cli_main
+from sla_sea.engines.implementation import ImplementationError, build_implementations, load_module
 from sla_sea.engines.inprocess import Run, simulate
-from sla_sea.fmu_runtime import FmuImplementation, close_all, find_fmus, with_fmus
-from sla_sea.implementation import ImplementationError, build_implementations, load_module
+from sla_sea.fmi.runtime import FmuImplementation, close_all, find_fmus, with_fmus
 from sla_sea.loader import load_sea, load_sla
 from sla_sea.model import Dataflow, Model, Port, Processor, Sea, Sla, Value
 

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.loader import load_sea_text, load_sla_text
 from sla_sea.model import CoincidenceConstraint, LatencyConstraint
 

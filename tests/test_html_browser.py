@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 
 from sla_sea import cli
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
+from sla_sea.outcome import Outcome
 from sla_sea.render import html as html_render
-from sla_sea.render.outcome import Outcome
 from tests.browser import Browser, Page, ensure_chromium
 from tests.test_html_report import MAPPINGS, XSS, hostile
 

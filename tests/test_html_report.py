@@ -18,7 +18,7 @@ from typing import Any
 import pytest
 
 from sla_sea import cli
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.loader import load_sea, load_sla
 from sla_sea.model import (
     CoincidenceConstraint,
@@ -31,13 +31,13 @@ from sla_sea.model import (
     Sla,
 )
 from sla_sea.model import Path as FlowPath
+from sla_sea.outcome import Outcome
+from sla_sea.pictures.timeline import Timeline
 from sla_sea.render import html as html_render
 from sla_sea.render.html_diag import snippet
 from sla_sea.render.html_sections import chain
-from sla_sea.render.outcome import Outcome
 from sla_sea.render.svg_timeline import VIOLATION, Arrows, arrows_of, timeline_svg
 from sla_sea.semantics.chain import Instance
-from sla_sea.timeline import Timeline
 
 ROOT = Path(__file__).resolve().parent.parent
 FIG9 = "examples/fig9/model.yaml"

@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from sla_sea.implementation import ImplementationError, build_implementations
+from sla_sea.engines.implementation import ImplementationError, build_implementations
 from sla_sea.model import Dataflow, Model, Port, Processor, Sea, Sla, Value
 
 FAULTS = {"A": (20, 0.5)}

@@ -11,7 +11,7 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.engines.inprocess import simulate

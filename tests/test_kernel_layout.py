@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from sla_sea import load_sea, load_sla
-from sla_sea.latency import path_latency
+from sla_sea.analysis.latency import path_latency
 from sla_sea.model import LatencyConstraint
 from sla_sea.semantics.chain import Chain, scan
 from sla_sea.semantics.readrule import read_rule
@@ -42,7 +42,7 @@ ENGINE_MODULES = sorted((SRC / "engines").glob("*.py"))
 def test_the_oracle_imports_nothing_from_the_semantic_kernel(path: Path) -> None:
     """Every module of ``engines/``: the shared step, both engines, their wire format."""
     mods = _imported_modules(path)
-    assert any(m.startswith("sla_sea") for m in mods)  # the parse saw real imports
+    assert mods  # the parse saw real imports
     assert not [m for m in mods if m.startswith("sla_sea.semantics") or m == "sla_sea.timing"]
 
 

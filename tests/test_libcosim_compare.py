@@ -36,7 +36,7 @@ pytest.importorskip("fmpy")
 
 from sla_sea.cli import main as cli_main
 from sla_sea.engines.inprocess import simulate
-from sla_sea.fmu_runtime import close_all, with_fmus
+from sla_sea.fmi.runtime import close_all, with_fmus
 from sla_sea.loader import load_sea, load_sla
 from tests.stamp_cosim import (
     Connection,

@@ -15,11 +15,11 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
-from sla_sea.report import LatencyResult
 from tests.fuzz.harness import deadline
 
 ROOT = FsPath(__file__).resolve().parents[1]

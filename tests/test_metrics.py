@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from sla_sea.metrics import (
+from sla_sea.engines.metrics import (
     Requirement,
     Scenario,
     StepMetrics,

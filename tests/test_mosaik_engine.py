@@ -36,6 +36,7 @@ import pytest
 pytest.importorskip("mosaik")
 
 from sla_sea.engines import ENGINES
+from sla_sea.engines.implementation import build_implementations, load_module
 from sla_sea.engines.inprocess import Run, simulate
 from sla_sea.engines.mosaik_engine import (
     PROCESSOR_MODULE,
@@ -46,7 +47,6 @@ from sla_sea.engines.mosaik_engine import (
 )
 from sla_sea.engines.mosaik_processor import next_step
 from sla_sea.engines.mosaik_wire import system_from_spec, system_spec
-from sla_sea.implementation import build_implementations, load_module
 from sla_sea.model import Dataflow, Model, Port, Processor, Sea, Sla
 from sla_sea.semantics.clock import hyperperiod
 
@@ -667,7 +667,7 @@ class TestPackaging:
     def test_checker_does_not_import_mosaik(self) -> None:
         """Importing the checker and the engine registry leaves mosaik unimported."""
         code = (
-            "import sys, sla_sea.checker, sla_sea.engines, sla_sea.cli.check;"
+            "import sys, sla_sea.analysis.checker, sla_sea.engines, sla_sea.cli.check;"
             "print('mosaik' in sys.modules)"
         )
         out = subprocess.run(

@@ -84,7 +84,7 @@ def test_checker_needs_no_extra() -> None:
 
 
 def test_api_entries_raise_missing_dependency() -> None:
-    """``Timeline.plot``, ``to_dataframe``, ``allocate``, mosaik."""
+    """``plot_timeline``, ``to_dataframe``, ``allocate``, mosaik."""
     done = _run(
         f"""
         import sla_sea
@@ -99,8 +99,10 @@ def test_api_entries_raise_missing_dependency() -> None:
                               scenario=None, duration=10, record=(), provenance=False)
 
         entries = {{
-            "Timeline.plot": lambda: sla_sea.predict(sla, sea).plot(),
-            "Timeline(report=).plot": lambda: sla_sea.Timeline(sla, sea, report=report).plot(),
+            "plot_timeline": lambda: sla_sea.plot_timeline(sla_sea.predict(sla, sea)),
+            "plot_timeline(report=)": lambda: sla_sea.plot_timeline(
+                sla_sea.Timeline(sla, sea, report=report)
+            ),
             "Report.to_dataframe": lambda: report.to_dataframe(),
             "sla_sea.allocate": lambda: sla_sea.allocate(sla, processors=2),
             "mosaik engine": mosaik,
@@ -120,8 +122,8 @@ def test_api_entries_raise_missing_dependency() -> None:
         line.split(" | ")[0]: line.split(" | ")[1:] for line in done.stdout.strip().splitlines()
     }
     expected = {
-        "Timeline.plot": "plot",
-        "Timeline(report=).plot": "plot",
+        "plot_timeline": "plot",
+        "plot_timeline(report=)": "plot",
         "Report.to_dataframe": "dataframe",
         "sla_sea.allocate": "allocate",
         "mosaik engine": "mosaik",

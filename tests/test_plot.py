@@ -20,7 +20,7 @@ from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 import sla_sea
 import sla_sea.loader
 from sla_sea import cli
-from sla_sea.plot import PlotError, default_constraints, plot_timeline, render_timeline
+from sla_sea.pictures.plot import PlotError, default_constraints, plot_timeline, render_timeline
 from sla_sea.semantics.chain import Instance
 from sla_sea.source import Span
 
@@ -55,7 +55,7 @@ def _arrows(fig: object) -> list[FancyArrowPatch]:
 class TestFig9Picture:
     def test_boxes_and_violation_arrows(self, fig9_report: sla_sea.Report) -> None:
         """The default picture has one box per job in [0, 20) and the two diverging reads."""
-        fig = timeline_of(fig9_report).plot()
+        fig = sla_sea.plot_timeline(timeline_of(fig9_report))
         boxes = [p for p in fig.axes[0].patches if isinstance(p, FancyBboxPatch)]
         assert (len(boxes), len(_arrows(fig))) == (6, 2)
         texts = {t.get_text() for t in fig.legends[0].get_texts()}
@@ -89,7 +89,7 @@ class TestRrosacePicture:
         assert default_constraints(reverse_report) == [
             f"fcc{k}-mon-{s}-coincident" for k in (1, 2) for s in ("h", "vz", "va", "q", "az")
         ]
-        fig = timeline_of(reverse_report).plot()
+        fig = sla_sea.plot_timeline(timeline_of(reverse_report))
         texts = [t.get_text() for t in fig.legends[0].get_texts()]
         assert len(texts) == 10 + 2  # one entry per constraint, the step and the violation
         title = fig.axes[0].get_title(loc="left")
@@ -115,7 +115,7 @@ class TestRrosacePicture:
                 Instance(f"{fcc}_com", 20),
                 Instance(f"{fcc}_mon", 40),
             ) in chains
-        fig = timeline_of(reverse_report).plot()
+        fig = sla_sea.plot_timeline(timeline_of(reverse_report))
         # 10 constraints: direct read (1 arrow) + via COM (2 arrows), same-instance paths merged.
         assert len(_arrows(fig)) == 30
 
@@ -193,7 +193,7 @@ class TestWhatIsWrong:
         """``B -> C`` crosses processors: C@10 reads B@0, latency 10 > max 5."""
         sla = sla_sea.load_sla_text(LATE_B, "model.yaml")
         sea = sla_sea.load_sea(FIG9 / "partition-2.yaml", sla)
-        fig = timeline_of(sla_sea.check(sla, sea)).plot()
+        fig = sla_sea.plot_timeline(timeline_of(sla_sea.check(sla, sea)))
         texts = [t.get_text() for t in fig.legends[0].get_texts()]
         assert texts[0] == "b-fresh: B -> C, worst chain B@0 -> C@10: latency 10 > max 5"
         (arrow,) = _arrows(fig)
@@ -204,7 +204,7 @@ class TestWhatIsWrong:
         """Partition 1 (A, B on lp1; C on lp2) keeps both constraints."""
         sla = sla_sea.load_sla(FIG9 / "model.yaml")
         report = sla_sea.check(sla, sla_sea.load_sea(FIG9 / "partition-1.yaml", sla))
-        fig = timeline_of(report).plot()
+        fig = sla_sea.plot_timeline(timeline_of(report))
         assert fig.axes[0].get_title(loc="left") == (
             "fig9 on fig9-partition-1: all 2 constraints hold; predicted execution [0, 10) ms"
         )
@@ -218,7 +218,7 @@ class TestTimeAxis:
         lp1 (ts 5) runs 11 models at 0 and 4 at 5; lp2 (ts 20) 4 at 0, 20, 40.
         Boxes are one width, ts / most models in a step = 5 / 11, from the step start.
         """
-        fig = timeline_of(reverse_report).plot()
+        fig = sla_sea.plot_timeline(timeline_of(reverse_report))
         ax = fig.axes[0]
         labels = [t.get_text() for t in ax.get_xticklabels()]
         ticks = list(zip(ax.get_xticks(), labels, strict=True))
@@ -265,5 +265,5 @@ class TestTimeAxis:
         assert {t.get_rotation() for t in fig.axes[0].texts} == {0.0}
         sla2 = sla_sea.load_sla(RROSACE / "model.yaml")
         reverse = sla_sea.load_sea(RROSACE / "mappings" / "fcc-reverse-order.yaml", sla2)
-        fig = timeline_of(sla_sea.check(sla2, reverse)).plot()
+        fig = sla_sea.plot_timeline(timeline_of(sla_sea.check(sla2, reverse)))
         assert {t.get_rotation() for t in fig.axes[0].texts} == {90.0}

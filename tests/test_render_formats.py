@@ -18,10 +18,10 @@ from typing import Any
 import jsonschema
 import pytest
 
+from sla_sea.analysis.checker import CheckOptions
 from sla_sea.app import run_check
-from sla_sea.checker import CheckOptions
+from sla_sea.outcome import Outcome
 from sla_sea.render import github, junit, sarif
-from sla_sea.render.outcome import Outcome
 
 ROOT = FsPath(__file__).resolve().parent.parent
 FIG9 = ROOT / "examples" / "fig9"

@@ -16,11 +16,11 @@ from types import ModuleType
 import pytest
 
 from sla_sea import check, load_sea, load_sla
+from sla_sea.analysis.coincidence import CoincidenceResult
 from sla_sea.cli import check_main, main
-from sla_sea.coincidence import CoincidenceResult
+from sla_sea.engines.implementation import build_implementations
 from sla_sea.engines.inprocess import simulate
-from sla_sea.implementation import build_implementations
-from sla_sea.metrics import evaluate
+from sla_sea.engines.metrics import evaluate
 from sla_sea.semantics.readrule import read_rule
 
 ROOT = FsPath(__file__).resolve().parent.parent

@@ -25,8 +25,8 @@ from typing import TYPE_CHECKING, Any
 
 import pytest
 
-from sla_sea.implementation import ImplementationError, load_module
-from sla_sea.metrics import evaluate, settling_time
+from sla_sea.engines.implementation import ImplementationError, load_module
+from sla_sea.engines.metrics import evaluate, settling_time
 from sla_sea.model import Model, Port, Sla
 
 if TYPE_CHECKING:
@@ -299,7 +299,7 @@ class TestScenario1:
 
     def test_other_figures(self) -> None:
         """5-95 % rise 6.33 s (2.03 -> 8.36 s); first reach of 2.5 m/s at 9.34 s."""
-        from sla_sea.metrics import crossing_time, rise_time
+        from sla_sea.engines.metrics import crossing_time, rise_time
 
         run = scenario1()
         assert rise_time(run.t, run.vz, 0.0, 2.5, low=0.05, high=0.95) == pytest.approx(

@@ -109,8 +109,8 @@ class TestNothingImported:
             for line in proc.stderr.splitlines()
             if line.startswith("import time:")
         }
-        assert "sla_sea.checker" in imported
-        assert not imported & {"models", "fig9", "A", "C", "sla_sea.implementation"}
+        assert "sla_sea.analysis.checker" in imported
+        assert not imported & {"models", "fig9", "A", "C", "sla_sea.engines.implementation"}
         assert not marker.exists()
 
     def test_rrosace_check_leaves_its_models_module_unloaded(self) -> None:

@@ -14,8 +14,8 @@ from pathlib import Path as FsPath
 import pytest
 
 from sla_sea import check, load_sea_text, load_sla_text
+from sla_sea.analysis.latency import dataflow_latency, path_latency
 from sla_sea.cli import check_main
-from sla_sea.latency import dataflow_latency, path_latency
 from sla_sea.loader import parse_path
 from sla_sea.model import Sea, Sla
 from sla_sea.semantics.readrule import Placement, read_rule

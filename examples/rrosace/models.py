@@ -1,7 +1,7 @@
 """ROSACE / R-ROSACE model implementations for the ``sla_sea`` executor.
 
 Every model of the R-ROSACE SLA (``model.yaml`` next to this file) as an object
-with ``step(t, inputs) -> outputs`` (``sla_sea.implementation``). The numbers
+with ``step(t, inputs) -> outputs`` (``sla_sea.engines.implementation``). The numbers
 and equations are those of the public R-ROSACE library (H. Deschamps,
 ``hnrck/rrosace`` v1.3.0, "S1") and of the ONERA ROSACE node functions ("S3");
 the expressions here keep S1's operation order, so a run is bit-for-bit
@@ -32,13 +32,13 @@ from __future__ import annotations
 from math import atan, cos, sin, sqrt
 from typing import TYPE_CHECKING, Final, cast
 
-from sla_sea.implementation import ImplementationError
-from sla_sea.metrics import Requirement, Scenario
+from sla_sea.engines.implementation import ImplementationError
+from sla_sea.engines.metrics import Requirement, Scenario
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from sla_sea.implementation import Implementation
+    from sla_sea.engines.implementation import Implementation
     from sla_sea.model import Sla, Value
 
 

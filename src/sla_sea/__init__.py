@@ -10,6 +10,7 @@ Public API::
     result = sla_sea.allocate(sla, processors=3)   # needs cvxpy (imported on demand)
     run = sla_sea.simulate(sla, sea, impls)        # the executor
     page = sla_sea.report_html(report)      # the HTML report (fragment=True in a notebook)
+    fig = sla_sea.plot_timeline(timeline)   # the picture (needs matplotlib)
 
 Every name is imported on first use, so ``import sla_sea`` costs nothing and
 heavy dependencies (cvxpy, matplotlib, mosaik) are imported only by the
@@ -25,8 +26,9 @@ __version__ = "0.1.0"
 
 if TYPE_CHECKING:
     from sla_sea.allocator import allocate
-    from sla_sea.chains import ChainMetrics, JobChain, chain_metrics
-    from sla_sea.checker import CheckOptions, check, is_valid, iter_diagnostics
+    from sla_sea.analysis.chains import ChainMetrics, JobChain, chain_metrics
+    from sla_sea.analysis.checker import CheckOptions, check, is_valid, iter_diagnostics
+    from sla_sea.analysis.report import Report
     from sla_sea.diagnostics import Diagnostic, LoadError, Severity
     from sla_sea.engines.inprocess import simulate
     from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
@@ -40,22 +42,22 @@ if TYPE_CHECKING:
         Sea,
         Sla,
     )
+    from sla_sea.pictures.plot import plot_timeline
+    from sla_sea.pictures.timeline import Timeline, predict
     from sla_sea.render.html import report_html
-    from sla_sea.report import Report
-    from sla_sea.timeline import Timeline, predict
 
 #: Where each public name lives. Every name is imported on first use (PEP 562):
 #: importing any submodule runs this file, so eager imports here would make
 #: ``sla-check`` load the timeline, and the allocator entry would pull in cvxpy,
 #: which checking must not pay for.
 _HOMES: dict[str, str] = {
-    "ChainMetrics": "sla_sea.chains",
-    "JobChain": "sla_sea.chains",
-    "chain_metrics": "sla_sea.chains",
-    "CheckOptions": "sla_sea.checker",
-    "check": "sla_sea.checker",
-    "is_valid": "sla_sea.checker",
-    "iter_diagnostics": "sla_sea.checker",
+    "ChainMetrics": "sla_sea.analysis.chains",
+    "JobChain": "sla_sea.analysis.chains",
+    "chain_metrics": "sla_sea.analysis.chains",
+    "CheckOptions": "sla_sea.analysis.checker",
+    "check": "sla_sea.analysis.checker",
+    "is_valid": "sla_sea.analysis.checker",
+    "iter_diagnostics": "sla_sea.analysis.checker",
     "Diagnostic": "sla_sea.diagnostics",
     "LoadError": "sla_sea.diagnostics",
     "Severity": "sla_sea.diagnostics",
@@ -71,12 +73,13 @@ _HOMES: dict[str, str] = {
     "Processor": "sla_sea.model",
     "Sea": "sla_sea.model",
     "Sla": "sla_sea.model",
-    "Report": "sla_sea.report",
-    "Timeline": "sla_sea.timeline",
-    "predict": "sla_sea.timeline",
+    "Report": "sla_sea.analysis.report",
+    "Timeline": "sla_sea.pictures.timeline",
+    "predict": "sla_sea.pictures.timeline",
     "allocate": "sla_sea.allocator",
     "simulate": "sla_sea.engines.inprocess",
     "report_html": "sla_sea.render.html",
+    "plot_timeline": "sla_sea.pictures.plot",
 }
 
 __all__ = [
@@ -106,6 +109,7 @@ __all__ = [
     "load_sea_text",
     "load_sla",
     "load_sla_text",
+    "plot_timeline",
     "predict",
     "report_html",
     "simulate",

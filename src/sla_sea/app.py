@@ -16,11 +16,11 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from sla_sea.checker import CheckOptions, check
+from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.diagnostics import Diagnostic, InputError, LoadError
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla_text, read_source
 from sla_sea.model import Sea, Sla
-from sla_sea.render.outcome import Outcome
+from sla_sea.outcome import Outcome
 
 if TYPE_CHECKING:
     from sla_sea.allocator.config import AllocationOptions

@@ -22,11 +22,11 @@ from pathlib import Path as FsPath
 from types import FrameType
 from typing import Any
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
+from sla_sea.analysis.report import Report
 from sla_sea.cli import main
 from sla_sea.diagnostics import Diagnostic, LoadError
 from sla_sea.loader import load_sea_text, load_sla_text
-from sla_sea.report import Report
 from tests.fuzz.strategies import as_bytes
 
 #: Wall-clock bound for one input, far above the slowest legitimate case (~50 ms).

@@ -30,7 +30,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sla_sea.checker import is_valid
+from sla_sea.analysis.checker import is_valid
 from sla_sea.model import (
     Dataflow,
     LatencyConstraint,

@@ -32,9 +32,9 @@ from math import lcm
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sla_sea.chains import chain_metrics
+from sla_sea.analysis.chains import chain_metrics
+from sla_sea.analysis.latency import path_latency
 from sla_sea.engines.inprocess import simulate
-from sla_sea.latency import path_latency
 from sla_sea.model import Dataflow, Model, Path, Port, Processor, Sea, Sla, Value
 from tests.property.budget import examples
 from tests.property.strategies import PERIODS as SMALL_PERIODS

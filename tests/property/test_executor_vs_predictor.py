@@ -16,8 +16,8 @@ from dataclasses import replace
 
 from hypothesis import given, settings
 
+from sla_sea.analysis.latency import dataflow_latency
 from sla_sea.engines.inprocess import simulate
-from sla_sea.latency import dataflow_latency
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.semantics.clock import hyperperiod
 from sla_sea.semantics.readrule import read_rule

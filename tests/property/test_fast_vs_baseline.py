@@ -1,7 +1,7 @@
 """The fast ``from:`` evaluation equals enumeration on small random systems.
 
-The baseline enumerates every simple path (:func:`sla_sea.graph.simple_paths`)
-and traces each one (:class:`sla_sea.latency.Chain`) at every consumer
+The baseline enumerates every simple path (:func:`sla_sea.analysis.graph.simple_paths`)
+and traces each one (:class:`sla_sea.analysis.latency.Chain`) at every consumer
 instance: slow, but obviously the contract. Laws, on dense graphs with cycles,
 self-loops and reconvergent paths:
 
@@ -22,8 +22,10 @@ from math import lcm
 import pytest
 from hypothesis import given, settings
 
-from sla_sea.coincidence import check_coincidence
-from sla_sea.graph import simple_paths
+from sla_sea.analysis.coincidence import check_coincidence
+from sla_sea.analysis.graph import simple_paths
+from sla_sea.analysis.origins import OriginPropagator
+from sla_sea.analysis.pathdag import path_dag
 from sla_sea.model import (
     CoincidenceConstraint,
     Dataflow,
@@ -34,8 +36,6 @@ from sla_sea.model import (
     Sea,
     Sla,
 )
-from sla_sea.origins import OriginPropagator
-from sla_sea.pathdag import path_dag
 from sla_sea.semantics.chain import Chain
 from sla_sea.semantics.clock import hyperperiod
 from tests.property.budget import examples

@@ -1,7 +1,7 @@
 """A move's re-check skips only constraints the move cannot change.
 
 The checker verifies a proposed move by re-running the constraints that
-:func:`sla_sea.hints.touched_constraints` selects, keeping the others'
+:func:`sla_sea.analysis.hints.touched_constraints` selects, keeping the others'
 verdicts. Law, on dense random systems with cycles, self-loops, `from:`
 groups and latency constraints: for any move of any model next to any other,
 every constraint left out has the same share of violating instances under
@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sla_sea import check
-from sla_sea.hints import Move, apply_move, touched_constraints, touched_dataflows
+from sla_sea.analysis.hints import Move, apply_move, touched_constraints, touched_dataflows
 from sla_sea.model import LatencyConstraint, Path, Sea, Sla
 from tests.property.strategies import loopy_systems
 

@@ -15,7 +15,7 @@ from pathlib import Path as FsPath
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.loader import load_sea_text, load_sla
 from sla_sea.model import Sla
 

@@ -17,8 +17,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sla_sea import check, load_sla_text
-from sla_sea.coincidence import CoincidenceResult
-from sla_sea.graph import simple_paths
+from sla_sea.analysis.coincidence import CoincidenceResult
+from sla_sea.analysis.graph import simple_paths
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.loader import parse_path
 from sla_sea.model import (
     CoincidenceConstraint,
@@ -30,7 +32,6 @@ from sla_sea.model import (
     Sea,
     Sla,
 )
-from sla_sea.report import LatencyResult, Report
 from sla_sea.source import Span
 from tests.property.strategies import seas, slas
 

@@ -19,7 +19,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from math import gcd, lcm
 
-from sla_sea.coincidence import group_paths
+from sla_sea.analysis.coincidence import group_paths
 from sla_sea.model import (
     CoincidenceConstraint,
     Constraint,

@@ -7,7 +7,7 @@ local search then moves models until the checker accepts every constraint:
 a violated constraint's models are gathered on one processor (in dataflow
 order, as a reference mapping on one processor would run them), then single
 moves improve the objective, each kept only if the checker still agrees.
-Every mapping this module returns has passed :func:`sla_sea.checker.check`.
+Every mapping this module returns has passed :func:`sla_sea.analysis.checker.check`.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from sla_sea.allocator.config import AllocationOptions
 from sla_sea.allocator.encoding import constraint_paths, model_load, rule_processor
 from sla_sea.allocator.partition import dataflow_graph, partition
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
 from sla_sea.model import Processor, Sea, Sla
 
 #: For ``balance``: the repair keeps every load within this factor of the

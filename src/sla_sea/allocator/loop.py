@@ -18,8 +18,8 @@ from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.result import ERROR, FEASIBLE, INFEASIBLE, OPTIMAL, UNKNOWN
 from sla_sea.allocator.verify import Verdict, problem_value, structural_problems, verify
 from sla_sea.allocator.warm import Best
+from sla_sea.analysis.report import Report
 from sla_sea.model import Sea
-from sla_sea.report import Report
 
 
 @dataclass(slots=True)

@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from sla_sea.allocator.repair import RepairDistance
+from sla_sea.analysis.report import Report
 from sla_sea.model import Sea
-from sla_sea.report import Report
 
 #: Result statuses.
 OPTIMAL = "optimal"  # verified and proven optimal (within the MIP gap)

@@ -39,8 +39,8 @@ from sla_sea.allocator.result import (
 )
 from sla_sea.allocator.verify import max_load, primary_value, traffic
 from sla_sea.allocator.warm import LARGE_CELLS, first_incumbent, warm_start
+from sla_sea.analysis.report import Report
 from sla_sea.model import Constraint, Sea, Sla
-from sla_sea.report import Report
 
 #: Above this many model-processor pairs (with a time limit and a verified
 #: incumbent), the exact search is skipped: gen1000 x 16 is 16 000.
@@ -336,7 +336,7 @@ def allocate(
 
     Keyword arguments override ``options``. With ``near``, the objective is the
     repair distance to that mapping (moves, then order flips). The returned
-    SEA, when there is one, has passed :func:`sla_sea.checker.check`.
+    SEA, when there is one, has passed :func:`sla_sea.analysis.checker.check`.
 
     Raises:
         AllocationError: the request names unknown models/processors, cvxpy/HiGHS

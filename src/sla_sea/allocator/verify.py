@@ -1,7 +1,7 @@
 """Verification of a proposed SEA by the exact checker, and the cuts it yields.
 
 The MILP is never the only judge: each proposed mapping is
-checked with :func:`sla_sea.checker.check`, and each violated constraint turns
+checked with :func:`sla_sea.analysis.checker.check`, and each violated constraint turns
 into a no-good on the delays its hops have in that mapping, which is valid for
 every mapping (a constraint's verdict depends on its hops' delays only).
 """
@@ -13,9 +13,9 @@ from dataclasses import dataclass, replace
 from sla_sea.allocator.encoding import NoGood, constraint_hops, model_load
 from sla_sea.allocator.problem import AllocationProblem
 from sla_sea.allocator.repair import distance
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
+from sla_sea.analysis.report import Report
 from sla_sea.model import Sea, Sla
-from sla_sea.report import Report
 from sla_sea.semantics.readrule import read_rule
 
 

@@ -20,10 +20,10 @@ from sla_sea.allocator.outcome import MilpOutcome
 from sla_sea.allocator.pool import MIN_CELLS as POOL_MIN_CELLS
 from sla_sea.allocator.pool import pool_incumbent
 from sla_sea.allocator.problem import AllocationProblem
-from sla_sea.checker import check
+from sla_sea.analysis.checker import check
+from sla_sea.analysis.report import Report
 from sla_sea.model import Sea, Sla
 from sla_sea.optional import MissingDependencyError
-from sla_sea.report import Report
 
 #: Share of the time limit the partitioner and its repair may take (gen1000 x 16
 #: needs 5 to 15 s on the 2-core machine).

@@ -6,11 +6,11 @@ import argparse
 import os
 from dataclasses import replace
 
-from sla_sea.chains import ChainMetrics, chain_metrics
+from sla_sea.analysis.chains import ChainMetrics, chain_metrics
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, LoadError
 from sla_sea.model import Path
+from sla_sea.outcome import Outcome
 from sla_sea.render.chains import chain_table
-from sla_sea.render.outcome import Outcome
 from sla_sea.source import Span
 
 

@@ -9,15 +9,15 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+from sla_sea.analysis.checker import CheckOptions
+from sla_sea.analysis.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.app import run_check
-from sla_sea.checker import CheckOptions
 from sla_sea.cli.chains import add_option as chains_option
-from sla_sea.cli.exit_codes import EXIT_USAGE, outcome_code
-from sla_sea.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.loader import LoadLimits
+from sla_sea.outcome import EXIT_USAGE, Outcome, outcome_code
 from sla_sea.render import FORMATS as RENDERERS
 from sla_sea.render import renderer
-from sla_sea.render.outcome import Outcome, RenderOptions
+from sla_sea.render.protocol import RenderOptions
 from sla_sea.render.text import Style, render_diagnostics, summaries
 from sla_sea.semantics.chain import DEFAULT_MAX_INSTANCES
 

@@ -1,7 +1,7 @@
 """What every command does with a failure it did not handle itself.
 
 Exit codes are a contract (``docs/cli.md``, decided in
-:mod:`sla_sea.cli.exit_codes`). A missing optional package is a usage problem
+:mod:`sla_sea.outcome`). A missing optional package is a usage problem
 (exit 2, one line naming the extra); any other exception escaping a command is
 a bug in ``sla_sea`` (exit 3, one paragraph; ``--debug`` adds the traceback).
 """
@@ -15,9 +15,9 @@ import traceback
 from collections.abc import Callable, Sequence
 
 from sla_sea import __version__
-from sla_sea.cli.exit_codes import EXIT_INTERNAL, EXIT_USAGE
 from sla_sea.diagnostics import InputError
 from sla_sea.optional import MissingDependencyError
+from sla_sea.outcome import EXIT_INTERNAL, EXIT_USAGE
 
 #: The option that turns an internal error's paragraph into a traceback.
 DEBUG_FLAG = "--debug"

@@ -59,8 +59,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sla_sea.analysis.checker import check  # noqa: PLC0415
     from sla_sea.app import load_inputs  # noqa: PLC0415
-    from sla_sea.checker import check  # noqa: PLC0415
     from sla_sea.diagnostics import InputError  # noqa: PLC0415
     from sla_sea.loader import parse_path  # noqa: PLC0415
 
@@ -85,8 +85,8 @@ def run(args: argparse.Namespace) -> int:
             paths.append(parse_path(text, sla, Span.point(where, 1, 1)))
     except LoadError as exc:
         raise InputError(exc.diagnostics, sources) from None
-    from sla_sea.plot import PlotError, render_timeline  # noqa: PLC0415
-    from sla_sea.timeline import Timeline  # noqa: PLC0415
+    from sla_sea.pictures.plot import PlotError, render_timeline  # noqa: PLC0415
+    from sla_sea.pictures.timeline import Timeline  # noqa: PLC0415
 
     report = check(sla, sea)
     try:

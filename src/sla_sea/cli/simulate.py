@@ -19,12 +19,12 @@ from typing import Any
 from sla_sea.app import load_inputs
 from sla_sea.cli.options import assignment, host_port, port_ref, positive_number
 from sla_sea.diagnostics import LoadError
+from sla_sea.engines.implementation import ImplementationError, build_implementations, load_module
 from sla_sea.engines.inprocess import TICKS_PER_SECOND, Run, simulate
-from sla_sea.fmu_runtime import close_all, find_fmus, seed_initial, with_fmus
-from sla_sea.fmu_structure import StructureFmus, structure_fmus
-from sla_sea.implementation import ImplementationError, build_implementations, load_module
+from sla_sea.engines.metrics import Scenario, Verdict, evaluate
+from sla_sea.fmi.runtime import close_all, find_fmus, seed_initial, with_fmus
+from sla_sea.fmi.structure_fmus import StructureFmus, structure_fmus
 from sla_sea.loading.suggest import did_you_mean
-from sla_sea.metrics import Scenario, Verdict, evaluate
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError
 from sla_sea.render.text import Style

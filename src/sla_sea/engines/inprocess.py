@@ -31,8 +31,8 @@ from dataclasses import dataclass, field
 from math import gcd
 
 from sla_sea.engines import lpstep
+from sla_sea.engines.implementation import Implementation
 from sla_sea.engines.lpstep import DEFAULT_INITIAL, LogicalProcessor, Memory, ObservedRead
-from sla_sea.implementation import Implementation
 from sla_sea.model import Sea, Sla, Value
 
 #: Ticks per second for each time unit (the trace's ``t`` column is in seconds).

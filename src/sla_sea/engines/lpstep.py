@@ -27,7 +27,7 @@ from collections.abc import Mapping, MutableSequence
 from dataclasses import dataclass, field
 from math import lcm
 
-from sla_sea.implementation import Implementation
+from sla_sea.engines.implementation import Implementation
 from sla_sea.model import Dataflow, Processor, Sea, Sla, Value
 
 #: What a port without a declared initial value holds before its producer runs.

@@ -33,10 +33,10 @@ from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from sla_sea.engines import lpstep
+from sla_sea.engines.implementation import Implementation, build_implementations, load_module
 from sla_sea.engines.lpstep import LogicalProcessor
 from sla_sea.engines.mosaik_wire import attr_name, decode_value, system_from_spec
-from sla_sea.fmu_runtime import close_all, with_fmus
-from sla_sea.implementation import Implementation, build_implementations, load_module
+from sla_sea.fmi.runtime import close_all, with_fmus
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError, require
 

@@ -47,9 +47,7 @@ class SeaLoader(Reader):
         description_node = fields.get("description")
         description = self.string(description_node, "`description`") if description_node else None
         exchange_node = fields.get("exchange")
-        exchange = (
-            self.choice(exchange_node, "`exchange`", EXCHANGES) if exchange_node else None
-        )
+        exchange = self.choice(exchange_node, "`exchange`", EXCHANGES) if exchange_node else None
         processors: list[Processor] = []
         node = fields.get("processors")
         if node is not None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import replace
 from types import MappingProxyType
 from typing import Final
 
@@ -11,7 +13,7 @@ from sla_sea.loading.endpoints import (
 )
 from sla_sea.loading.fields import EXAMPLES, Fields
 from sla_sea.loading.reporter import code, names
-from sla_sea.loading.sla_reader import SlaReader
+from sla_sea.loading.sla_reader import Imported, SlaReader
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.loading.yamlnodes import YNode, YScalar, YSeq, kind_name
 from sla_sea.model import (
@@ -58,9 +60,7 @@ class ModelsReader(SlaReader):
                 and isinstance(key, YScalar)
                 and key.text in self.imported.models
             ):
-                from sla_sea.loading.structure_key import overlay  # noqa: PLC0415
-
-                overlay(self, self.imported, key, value)
+                self._overlay(self.imported, key, value)
                 continue
             name = self.name(key, "model name")
             if name is None:
@@ -222,6 +222,88 @@ class ModelsReader(SlaReader):
         return values
 
     # -- dataflows ----------------------------------------------------------
+
+    # -- what the model file adds to an imported model ------------------------
+
+    def _overlay(self, imported: Imported, key: YScalar, value: YNode) -> None:
+        """What the model file adds to the imported model ``key``."""
+        base = imported.models[key.text]
+        name = base.name
+        where = f"model `{name}`"
+        if isinstance(value, YScalar) and value.tag == "null":
+            return
+        body = self.mapping(value, where, f"{name}: {{offset: 5}}")
+        if body is None:
+            return
+        f = self.fields(body, _MODEL_KEYS, where, key.span)
+        changes: dict[str, object] = {}
+        if "period" in f:
+            self.integer(
+                f.values["period"], f"`period` of `{name}`", "period", minimum=1, time=True
+            )
+        if "offset" in f:
+            offset = self.integer(
+                f.values["offset"], f"`offset` of `{name}`", "offset", minimum=0, time=True
+            )
+            if offset is not None and offset >= base.period:
+                self.report.error(
+                    "E106",
+                    f"`offset` {offset} of `{name}` is not below its period {base.period}",
+                    f.values["offset"].span,
+                    "offset >= period",
+                    help=f"use an offset from 0 to {base.period - 1}",
+                )
+            elif offset is not None:
+                changes["offset"] = offset
+        inputs, outputs = self._new_ports(base, f.values)
+        changes["inputs"], changes["outputs"] = inputs, outputs
+        info = self.infos[name]
+        info.inputs = {p.name: p.span or key.span for p in inputs}
+        info.outputs = {p.name: p.span or key.span for p in outputs}
+        if "cost" in f:
+            changes["cost"] = self.number(f.values["cost"], f"`cost` of `{name}`", "cost")
+        if "kind" in f:
+            changes["kind"] = self.choice(
+                f.values["kind"], f"`kind` of `{name}`", ("continuous", "discrete")
+            )
+        if "description" in f:
+            changes["description"] = self.string(
+                f.values["description"], f"`description` of `{name}`"
+            )
+        if "initial" in f:
+            initial: Mapping[str, Value] = self._initial(name, f.values["initial"], inputs, outputs)
+            changes["initial"] = MappingProxyType(dict(initial))
+        imported.models[name] = replace(base, **changes)  # type: ignore[arg-type]
+
+    def _new_ports(
+        self, base: Model, values: Mapping[str, YNode]
+    ) -> tuple[tuple[Port, ...], tuple[Port, ...]]:
+        result: list[tuple[Port, ...]] = []
+        known = {p.name: p for p in (*base.inputs, *base.outputs)}
+        for key, ports in (("inputs", base.inputs), ("outputs", base.outputs)):
+            node = values.get(key)
+            added = list(ports)
+            seq = self.sequence(node, f"`{key}` of `{base.name}`", f"{key}: [x]") if node else None
+            for item in seq.items if seq is not None else ():
+                port = self.name(item, "port name")
+                if port is None:
+                    continue
+                first = known.get(port)
+                if first is not None:
+                    self.report.error(
+                        "E127",
+                        f"port `{base.name}.{port}` is already declared by the configuration",
+                        item.span,
+                        "declared again here",
+                        secondary=[Label(first.span, "declared here")] if first.span else [],
+                        help="remove it from the model file: the configuration declares it",
+                    )
+                    continue
+                new = Port(port, item.span)
+                known[port] = new
+                added.append(new)
+            result.append(tuple(added))
+        return result[0], result[1]
 
 
 def _initial_value(node: YNode) -> Value | None:

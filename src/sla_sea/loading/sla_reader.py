@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from sla_sea.loading.endpoints import (
@@ -18,7 +19,17 @@ from sla_sea.model import (
 )
 
 if TYPE_CHECKING:
-    from sla_sea.loading.structure_key import Imported
+    # A model file without `structure:` loads no importer.
+    from sla_sea.importers.structure import Structure
+
+
+@dataclass(slots=True)
+class Imported:
+    """The models a configuration gave, while the model file adds to them."""
+
+    structure: Structure
+    models: dict[str, Model] = field(default_factory=dict)
+    names: set[str] = field(default_factory=set)
 
 
 class SlaReader(Reader):

@@ -13,9 +13,6 @@ input, another period) is an error located in both files.
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
-from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 from sla_sea.diagnostics import Label, LoadError
@@ -23,25 +20,13 @@ from sla_sea.importers import Structure, read_fmus, read_structure
 from sla_sea.importers.to_sla import choose_unit, dataflows, models, timings
 from sla_sea.loading.endpoints import ModelInfo
 from sla_sea.loading.files import LoadLimits
+from sla_sea.loading.sla_reader import Imported
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq
-from sla_sea.model import Model, Port, Value
 from sla_sea.source import Span
 
 if TYPE_CHECKING:
-    from sla_sea.loading.sla_models import ModelsReader
     from sla_sea.loading.sla_reader import SlaReader
-
-_OVERLAY_KEYS = ("period", "offset", "inputs", "outputs", "initial", "cost", "kind", "description")
-
-
-@dataclass(slots=True)
-class Imported:
-    """The models a configuration gave, while the model file adds to them."""
-
-    structure: Structure
-    models: dict[str, Model] = field(default_factory=dict)
-    names: set[str] = field(default_factory=set)
 
 
 def _paths(loader: SlaReader, node: YNode) -> list[tuple[str, Span]] | None:
@@ -170,83 +155,3 @@ def _periods_key(
             )
             continue
         written[name] = (period, value.span)
-
-
-def overlay(loader: ModelsReader, imported: Imported, key: YScalar, value: YNode) -> None:
-    """What the model file adds to the imported model ``key``."""
-    base = imported.models[key.text]
-    name = base.name
-    where = f"model `{name}`"
-    if isinstance(value, YScalar) and value.tag == "null":
-        return
-    body = loader.mapping(value, where, f"{name}: {{offset: 5}}")
-    if body is None:
-        return
-    f = loader.fields(body, _OVERLAY_KEYS, where, key.span)
-    changes: dict[str, object] = {}
-    if "period" in f:
-        loader.integer(f.values["period"], f"`period` of `{name}`", "period", minimum=1, time=True)
-    if "offset" in f:
-        offset = loader.integer(
-            f.values["offset"], f"`offset` of `{name}`", "offset", minimum=0, time=True
-        )
-        if offset is not None and offset >= base.period:
-            loader.report.error(
-                "E106",
-                f"`offset` {offset} of `{name}` is not below its period {base.period}",
-                f.values["offset"].span,
-                "offset >= period",
-                help=f"use an offset from 0 to {base.period - 1}",
-            )
-        elif offset is not None:
-            changes["offset"] = offset
-    inputs, outputs = _new_ports(loader, base, f.values)
-    changes["inputs"], changes["outputs"] = inputs, outputs
-    info = loader.infos[name]
-    info.inputs = {p.name: p.span or key.span for p in inputs}
-    info.outputs = {p.name: p.span or key.span for p in outputs}
-    if "cost" in f:
-        changes["cost"] = loader.number(f.values["cost"], f"`cost` of `{name}`", "cost")
-    if "kind" in f:
-        changes["kind"] = loader.choice(
-            f.values["kind"], f"`kind` of `{name}`", ("continuous", "discrete")
-        )
-    if "description" in f:
-        changes["description"] = loader.string(
-            f.values["description"], f"`description` of `{name}`"
-        )
-    if "initial" in f:
-        initial: Mapping[str, Value] = loader._initial(name, f.values["initial"], inputs, outputs)
-        changes["initial"] = MappingProxyType(dict(initial))
-    imported.models[name] = replace(base, **changes)  # type: ignore[arg-type]
-
-
-def _new_ports(
-    loader: SlaReader, base: Model, values: Mapping[str, YNode]
-) -> tuple[tuple[Port, ...], tuple[Port, ...]]:
-    result: list[tuple[Port, ...]] = []
-    known = {p.name: p for p in (*base.inputs, *base.outputs)}
-    for key, ports in (("inputs", base.inputs), ("outputs", base.outputs)):
-        node = values.get(key)
-        added = list(ports)
-        seq = loader.sequence(node, f"`{key}` of `{base.name}`", f"{key}: [x]") if node else None
-        for item in seq.items if seq is not None else ():
-            port = loader.name(item, "port name")
-            if port is None:
-                continue
-            first = known.get(port)
-            if first is not None:
-                loader.report.error(
-                    "E127",
-                    f"port `{base.name}.{port}` is already declared by the configuration",
-                    item.span,
-                    "declared again here",
-                    secondary=[Label(first.span, "declared here")] if first.span else [],
-                    help="remove it from the model file: the configuration declares it",
-                )
-                continue
-            new = Port(port, item.span)
-            known[port] = new
-            added.append(new)
-        result.append(tuple(added))
-    return result[0], result[1]

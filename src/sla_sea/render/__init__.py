@@ -1,7 +1,7 @@
 """Renderers: every report format by its ``--format`` name, each imported when asked for.
 
 A format is a module of :mod:`sla_sea.render` with one function
-``render(outcomes, sources, options) -> str`` (:data:`~sla_sea.render.outcome.Renderer`).
+``render(outcomes, sources, options) -> str`` (:data:`~sla_sea.render.protocol.Renderer`).
 The loaders import inside a function so that ``sla-check`` pays only for the
 format it writes (the HTML one pulls in the timeline, for example). A new
 format: a module with ``render``, one loader here, a line in ``docs/cli.md``.
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 
-from sla_sea.render.outcome import Renderer
+from sla_sea.render.protocol import Renderer
 
 # ruff: noqa: PLC0415 - each format loads on demand
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from sla_sea.chains import ChainMetrics
+from sla_sea.analysis.chains import ChainMetrics
 
 
 def chain_table(items: Sequence[tuple[str, ChainMetrics]], indent: str = "  ") -> list[str]:

@@ -13,7 +13,8 @@ from collections.abc import Mapping, Sequence
 
 from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, Severity
-from sla_sea.render.outcome import DEFAULT, Outcome, RenderOptions
+from sla_sea.outcome import Outcome
+from sla_sea.render.protocol import DEFAULT, RenderOptions
 from sla_sea.render.text import summary_line
 
 _COMMAND = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE: "notice"}

@@ -21,7 +21,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from sla_sea.cli.exit_codes import outcome_code
+from sla_sea.analysis.report import Report
+from sla_sea.outcome import Outcome, outcome_code
+from sla_sea.pictures.timeline import Timeline
 from sla_sea.render.html_assets import CSS, JS, script_hash
 from sla_sea.render.html_diag import diagnostic_html
 from sla_sea.render.html_sections import (
@@ -35,10 +37,8 @@ from sla_sea.render.html_sections import (
     tables,
 )
 from sla_sea.render.json import outcome_to_dict
-from sla_sea.render.outcome import DEFAULT, Outcome, RenderOptions
+from sla_sea.render.protocol import DEFAULT, RenderOptions
 from sla_sea.render.svg_timeline import VIOLATION, StepCache, arrows_of, timeline_svg
-from sla_sea.report import Report
-from sla_sea.timeline import Timeline
 
 #: Timelines drawn per mapping (a large system may violate hundreds of constraints).
 MAX_TIMELINES = 40

@@ -14,8 +14,8 @@ from html import escape
 from pathlib import PurePath
 from typing import Any
 
-from sla_sea.render.outcome import Outcome
-from sla_sea.report import Report
+from sla_sea.analysis.report import Report
+from sla_sea.outcome import Outcome
 
 #: Constraint keys shown by name; any other key is listed under "more figures".
 KNOWN = frozenset(

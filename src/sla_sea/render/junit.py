@@ -12,11 +12,13 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import ConstraintResult
 from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, Severity
-from sla_sea.render.outcome import DEFAULT, Outcome, RenderOptions
+from sla_sea.outcome import Outcome
+from sla_sea.render.protocol import DEFAULT, RenderOptions
 from sla_sea.render.text import render_diagnostic, render_diagnostics
-from sla_sea.report import ConstraintResult, Report
 
 
 def constraint_diagnostics(report: Report, result: ConstraintResult) -> list[Diagnostic]:

@@ -19,7 +19,8 @@ from urllib.parse import quote
 
 from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, Severity
-from sla_sea.render.outcome import DEFAULT, Outcome, RenderOptions
+from sla_sea.outcome import Outcome
+from sla_sea.render.protocol import DEFAULT, RenderOptions
 from sla_sea.source import Span
 
 SCHEMA_URI = "https://json.schemastore.org/sarif-2.1.0.json"

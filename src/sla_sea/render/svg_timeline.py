@@ -1,7 +1,7 @@
 """The timeline of a violation as inline SVG, drawn without matplotlib.
 
 The same picture as ``sla plot`` (the paper's Figs. 14 and 15), placed by the
-same pure layout (:mod:`sla_sea.plot_layout`): one lane per processor, a
+same pure layout (:mod:`sla_sea.pictures.layout`): one lane per processor, a
 linear time axis on which a step spans its processor's timestep (phased
 processors at their real instants), one box per model instance in its order
 inside the step, and arrows from each read to the producer instance it reads,
@@ -21,11 +21,11 @@ from dataclasses import dataclass, replace
 from html import escape
 from math import ceil
 
-from sla_sea.plot_layout import DPI, RIGHT_IN, Layout, layout, named
+from sla_sea.pictures.layout import DPI, RIGHT_IN, Layout, layout, named
+from sla_sea.pictures.timeline import Job, Step, Timeline
 from sla_sea.render.svg_traces import PALETTE, VIOLATION, Arrows, arrows_of
 from sla_sea.semantics.chain import Instance
 from sla_sea.semantics.clock import base_step
-from sla_sea.timeline import Job, Step, Timeline
 
 __all__ = [
     "PALETTE",

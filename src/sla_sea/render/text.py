@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.diagnostics import Diagnostic, Label
+from sla_sea.outcome import Outcome
 from sla_sea.render.chains import chain_table
-from sla_sea.render.outcome import DEFAULT, Outcome, RenderOptions
-from sla_sea.report import LatencyResult, Report
+from sla_sea.render.protocol import DEFAULT, RenderOptions
 
 
 class Style:

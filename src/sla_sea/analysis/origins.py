@@ -2,7 +2,7 @@
 
 A ``from: S`` coincidence group is every simple path from ``S`` to the
 consumer; they are never enumerated. The paths are factored through the
-strongly connected components (:func:`sla_sea.pathdag.path_dag`), and the set of
+strongly connected components (:func:`sla_sea.analysis.pathdag.path_dag`), and the set of
 origin instants of ``S`` reaching each model instance is propagated backwards
 from the consumer instance, memoised on ``(model, instant)``. Each distinct
 origin keeps one back-pointer, from which a witness (a real simple path and
@@ -11,9 +11,9 @@ its trace) is rebuilt. See ``docs/performance.md``.
 
 from __future__ import annotations
 
-from sla_sea.graph import path_text
+from sla_sea.analysis.graph import path_text
+from sla_sea.analysis.pathdag import PathDag, Segment
 from sla_sea.model import Dataflow, Path, Sea, Sla
-from sla_sea.pathdag import PathDag, Segment
 from sla_sea.semantics.chain import Instance, Trace, warmup_end
 from sla_sea.semantics.readrule import ReadRule, read_rule
 

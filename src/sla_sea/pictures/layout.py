@@ -23,7 +23,7 @@ from sla_sea.semantics.chain import Instance
 from sla_sea.semantics.clock import gcd_of
 
 if TYPE_CHECKING:
-    from sla_sea.timeline import Step
+    from sla_sea.pictures.timeline import Step
 
 #: Pixels per inch of the pictures, and the widest picture drawn.
 DPI = 110
@@ -236,3 +236,15 @@ def named(layout: Layout, touched: Collection[Instance]) -> set[Instance]:
     if not layout.sparse_names:
         return set(layout.boxes)
     return {i for i in touched if i in layout.boxes}
+
+
+@dataclass(frozen=True, slots=True)
+class Highlight:
+    """One legend entry: arrows in one colour, each a producer -> consumer instance pair."""
+
+    label: str
+    color: str
+    edges: tuple[tuple[Instance, Instance], ...]
+    bold: bool = False
+    #: Edges drawn dashed (a coincidence's newest data).
+    dashed: tuple[tuple[Instance, Instance], ...] = ()

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 
-from sla_sea.graph import GraphIndex, graph_index, strongly_connected_components
+from sla_sea.analysis.graph import GraphIndex, graph_index, strongly_connected_components
 from sla_sea.model import Dataflow, Sla
 
 

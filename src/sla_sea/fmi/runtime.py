@@ -1,6 +1,6 @@
 """FMU implementations: run an FMI 2.0 or 3.0 co-simulation FMU as a model.
 
-:class:`FmuImplementation` fits :class:`sla_sea.implementation.Implementation`,
+:class:`FmuImplementation` fits :class:`sla_sea.engines.implementation.Implementation`,
 so the in-process executor and every mosaik processor run FMUs with the same
 code. The step contract (``docs/fmi.md``, Running FMUs): the instance of a model at
 logical time ``t`` sets the FMU's inputs, calls ``doStep(t, period)`` and reads
@@ -27,8 +27,8 @@ from pathlib import Path as FsPath
 from types import MappingProxyType
 from typing import Any
 
+from sla_sea.engines.implementation import Implementation, ImplementationError
 from sla_sea.engines.inprocess import TICKS_PER_SECOND
-from sla_sea.implementation import Implementation, ImplementationError
 from sla_sea.model import Model, Sla, Value
 from sla_sea.optional import require
 

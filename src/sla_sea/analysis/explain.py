@@ -2,7 +2,7 @@
 
 A violated latency names the hops of its worst trace and whether a move of a
 model shortens it; a violated coincidence names the hop that makes the oldest
-data older. A move is proposed only when a :class:`~sla_sea.hints.MoveVetter`
+data older. A move is proposed only when a :class:`~sla_sea.analysis.hints.MoveVetter`
 re-checked the system with it done and every other constraint still holds.
 """
 
@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from sla_sea.coincidence import CoincidenceResult, CoincidenceViolation
+from sla_sea.analysis.coincidence import CoincidenceResult, CoincidenceViolation
+from sla_sea.analysis.hints import Move, MoveVetter, Verdict
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.diagnostics import Diagnostic, Label
-from sla_sea.hints import Move, MoveVetter, Verdict
 from sla_sea.model import Dataflow, Sea, Sla
-from sla_sea.report import LatencyResult
 from sla_sea.semantics.chain import Trace
 from sla_sea.semantics.readrule import Placement, placement
 from sla_sea.source import Span
@@ -30,7 +30,7 @@ def explain(
     """The diagnostic of a violated constraint (nothing when it holds).
 
     With a ``vetter`` a proposed move is printed only if re-checking the
-    system with it done keeps every other constraint (see :mod:`sla_sea.hints`);
+    system with it done keeps every other constraint (see :mod:`sla_sea.analysis.hints`);
     without one, no move is proposed.
     """
     if result.ok:

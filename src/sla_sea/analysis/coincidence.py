@@ -6,10 +6,10 @@ not imply that: the comparison is made per instance.
 
 Explicit groups trace each path. ``from: S`` groups are every simple path from
 ``S`` to the consumer, and they are never enumerated: the paths are factored
-through the strongly connected components (:func:`sla_sea.pathdag.path_dag`),
+through the strongly connected components (:func:`sla_sea.analysis.pathdag.path_dag`),
 and the set of origin instants of ``S`` that reach each model instance is
 propagated backwards from the consumer instance, memoised on
-``(model, instant)`` (:class:`sla_sea.origins.OriginPropagator`). A mesh
+``(model, instant)`` (:class:`sla_sea.analysis.origins.OriginPropagator`). A mesh
 with 10^9 simple paths costs what one with 10 costs: the model instances
 that matter, times the dataflows entering them.
 Each distinct origin keeps one back-pointer, from which a witness (a real
@@ -22,11 +22,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 
+from sla_sea.analysis.graph import GraphIndex, simple_paths
+from sla_sea.analysis.origins import OriginPropagator
+from sla_sea.analysis.pathdag import PathLimitError, path_dag
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
-from sla_sea.graph import GraphIndex, simple_paths
 from sla_sea.model import CoincidenceConstraint, Dataflow, Path, Sea, Sla
-from sla_sea.origins import OriginPropagator
-from sla_sea.pathdag import PathLimitError, path_dag
 from sla_sea.semantics.chain import (
     DEFAULT_MAX_INSTANCES,
     Chain,
@@ -179,7 +179,7 @@ def check_coincidence(
 ) -> CoincidenceResult:
     """Evaluate ``constraint`` over one steady-state window of its paths.
 
-    ``index`` (:func:`sla_sea.graph.graph_index`) shares the graph preparation
+    ``index`` (:func:`sla_sea.analysis.graph.graph_index`) shares the graph preparation
     between the ``from:`` groups of one SLA; without it each builds its own.
 
     Counts are scaled to one ``hyperperiod`` of the whole system (the pattern

@@ -1,6 +1,6 @@
 """Drawing a laid-out timeline with matplotlib: steps, boxes, arrows, axis, legend.
 
-Called by :mod:`sla_sea.plot` only, once matplotlib is known to be importable;
+Called by :mod:`sla_sea.pictures.plot` only, once matplotlib is known to be importable;
 every matplotlib import is local to keep the checker free of it.
 """
 
@@ -10,12 +10,11 @@ from collections.abc import Collection, Sequence
 from typing import TYPE_CHECKING, Any
 
 from sla_sea.optional import require
-from sla_sea.plot_layout import DPI, Layout
+from sla_sea.pictures.layout import DPI, Highlight, Layout
 from sla_sea.semantics.chain import Instance
 
 if TYPE_CHECKING:
-    from sla_sea.plot import Highlight
-    from sla_sea.timeline import Step, Timeline
+    from sla_sea.pictures.timeline import Step, Timeline
 
 #: Latency violations and the first violating instances.
 VIOLATION = "#C00000"

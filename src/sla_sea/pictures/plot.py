@@ -8,7 +8,7 @@ legend entry per constraint: a coincidence as the reads that bring its oldest
 data (solid) and its newest data (dashed), a latency as its worst chain, in
 red, with the latency and the bound. When everything holds the title says so.
 
-The time axis is linear (see :mod:`sla_sea.plot_layout`); an idle-time
+The time axis is linear (see :mod:`sla_sea.pictures.layout`); an idle-time
 compression is an explicit option, drawn as a broken axis.
 
 This is the only module that imports matplotlib; it uses the object-oriented
@@ -26,19 +26,20 @@ from itertools import pairwise
 from math import ceil
 from typing import TYPE_CHECKING, Any
 
-from sla_sea.coincidence import CoincidenceResult
+from sla_sea.analysis.coincidence import CoincidenceResult
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.model import Path
 from sla_sea.optional import require
-from sla_sea.plot_draw import VIOLATION, draw_arrows, draw_axis, draw_boxes, draw_steps, mpl
-from sla_sea.plot_layout import DPI, LEFT_IN, RIGHT_IN, Layout, layout, named
-from sla_sea.report import LatencyResult, Report
+from sla_sea.pictures.draw import VIOLATION, draw_arrows, draw_axis, draw_boxes, draw_steps, mpl
+from sla_sea.pictures.layout import DPI, LEFT_IN, RIGHT_IN, Highlight, Layout, layout, named
 from sla_sea.semantics.chain import Instance, Trace
 from sla_sea.semantics.clock import base_step
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from sla_sea.timeline import Timeline
+    from sla_sea.pictures.timeline import Timeline
 
 #: Colours for constraints and paths (Okabe-Ito, distinguishable with colour blindness).
 PALETTE = (
@@ -61,18 +62,6 @@ MAX_COLUMNS = 64
 
 class PlotError(ValueError):
     """The picture cannot be drawn as asked (unknown constraint, empty window)."""
-
-
-@dataclass(frozen=True, slots=True)
-class Highlight:
-    """One legend entry: arrows in one colour, each a producer -> consumer instance pair."""
-
-    label: str
-    color: str
-    edges: tuple[tuple[Instance, Instance], ...]
-    bold: bool = False
-    #: Edges drawn dashed (a coincidence's newest data).
-    dashed: tuple[tuple[Instance, Instance], ...] = ()
 
 
 def _coincidence_highlight(r: CoincidenceResult, color: str) -> Highlight:
@@ -134,7 +123,7 @@ def _path_highlight(
 def _report(timeline: Timeline) -> Report:
     if timeline.report is not None:
         return timeline.report
-    from sla_sea.checker import check  # noqa: PLC0415 - only when a constraint is drawn
+    from sla_sea.analysis.checker import check  # noqa: PLC0415 - only when a constraint is drawn
 
     return check(timeline.sla, timeline.sea)
 

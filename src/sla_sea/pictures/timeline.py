@@ -18,7 +18,7 @@ from sla_sea.semantics.clock import hyperperiod, step_instants
 from sla_sea.semantics.readrule import ReadRule, read_rule
 
 if TYPE_CHECKING:
-    from sla_sea.report import Report
+    from sla_sea.analysis.report import Report
 
 
 @dataclass(frozen=True, slots=True)
@@ -112,12 +112,6 @@ class Timeline:
             {"processor": j.processor, "time": j.time, "rank": j.rank, "model": j.model}
             for j in self.jobs(start, stop)
         ]
-
-    def plot(self, **kwargs: Any) -> Any:
-        """Draw the timeline with matplotlib (see :func:`sla_sea.plot.plot_timeline`)."""
-        from sla_sea.plot import plot_timeline  # noqa: PLC0415 - matplotlib only on demand
-
-        return plot_timeline(self, **kwargs)
 
 
 def predict(sla: Sla, sea: Sea) -> Timeline:

@@ -1,11 +1,10 @@
 """The result of a check: every figure, every verdict, every diagnostic.
 
 A :class:`Report` is frozen data. Its JSON form, a stable contract
-(``docs/cli.md``), is built by :mod:`sla_sea.render.json`; ``to_dict``,
-``to_json`` and ``to_records`` are thin doors to it (that module imports no
-Report at run time, so no import cycle results). The HTML page is
-:func:`sla_sea.render.html.report_html`, the predicted execution
-:func:`sla_sea.predict`: a report never draws.
+(``docs/cli.md``), is assembled from the pieces of
+:mod:`sla_sea.analysis.contract`; a report knows no renderer. The HTML page is
+:func:`sla_sea.render.html.report_html`, the picture
+:func:`sla_sea.plot_timeline`: a report never draws.
 """
 
 from __future__ import annotations
@@ -14,41 +13,18 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
-from sla_sea.chains import ChainMetrics
-from sla_sea.coincidence import CoincidenceResult
+from sla_sea.analysis.coincidence import CoincidenceResult
+from sla_sea.analysis.contract import (
+    constraint_to_dict,
+    dataflow_to_dict,
+    diagnostic_to_dict,
+    path_to_dict,
+)
+from sla_sea.analysis.latency import DataflowLatency, PathLatency
+from sla_sea.analysis.verdicts import ConstraintResult
 from sla_sea.diagnostics import Diagnostic, Severity
-from sla_sea.latency import DataflowLatency, PathLatency
-from sla_sea.model import LatencyConstraint, Sea, Sla
+from sla_sea.model import Sea, Sla
 from sla_sea.optional import require
-from sla_sea.semantics.chain import Trace
-
-
-@dataclass(frozen=True, slots=True)
-class LatencyResult:
-    """Verdict of one latency constraint over one steady-state window."""
-
-    constraint: LatencyConstraint
-    latency: PathLatency
-    ok: bool
-    #: Violating and examined consumer instances per hyperperiod ``H``.
-    violations: int
-    instances: int
-    first: Trace | None
-    #: ``(instant, latency)`` of the violating instances of one window (at most 1000).
-    violating: tuple[tuple[int, int], ...] = ()
-    #: Data ages and reaction times of the path (None: its window is over the limit).
-    chain: ChainMetrics | None = None
-
-    def __repr__(self) -> str:
-        c = self.constraint
-        verdict = "ok" if self.ok else "VIOLATED"
-        return (
-            f"<LatencyResult {c.name!r}: {verdict}, latency {self.latency.min}.."
-            f"{self.latency.max}, {self.violations}/{self.instances} instances violate>"
-        )
-
-
-ConstraintResult = LatencyResult | CoincidenceResult
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,10 +63,18 @@ class Report:
         return tuple(r for r in self.constraints if not r.ok)
 
     def to_dict(self) -> dict[str, Any]:
-        """The stable JSON structure (``docs/cli.md``; built by :mod:`sla_sea.render.json`)."""
-        from sla_sea.render.json import report_to_dict  # noqa: PLC0415 - never imports Report
-
-        return report_to_dict(self)
+        """The stable JSON structure of this report (``docs/cli.md``)."""
+        return {
+            "ok": self.ok,
+            "sla": self.sla.name,
+            "sea": self.sea.name,
+            "time_unit": self.sla.time_unit,
+            "hyperperiod": self.hyperperiod,
+            "dataflows": [dataflow_to_dict(d) for d in self.dataflows],
+            "paths": [path_to_dict(p) for p in self.paths],
+            "constraints": [constraint_to_dict(r) for r in self.constraints],
+            "diagnostics": [diagnostic_to_dict(d) for d in self.diagnostics],
+        }
 
     def to_json(self, *, indent: int | None = 2) -> str:
         return json.dumps(self.to_dict(), indent=indent)
@@ -100,9 +84,25 @@ class Report:
 
         ``chains``: one row per latency constraint with its chain figures.
         """
-        from sla_sea.render.json import records  # noqa: PLC0415 - never imports Report
-
-        return records(self, what)
+        if what == "chains":
+            return [
+                {"name": r.constraint.name, "path": r.constraint.path.label}
+                | {k: v for k, v in r.chain.to_dict().items() if not isinstance(v, dict)}
+                for r in self.constraints
+                if not isinstance(r, CoincidenceResult) and r.chain is not None
+            ]
+        if what not in ("dataflows", "paths", "constraints"):
+            msg = f"unknown table `{what}`: use dataflows, paths, constraints or chains"
+            raise ValueError(msg)
+        rows: list[dict[str, Any]] = []
+        for row in self.to_dict()[what]:
+            flat = {k: v for k, v in row.items() if not isinstance(v, dict | list)}
+            chain = row.get("chain")
+            if isinstance(chain, dict):
+                # The chain figures as columns: chain_max_data_age, ...
+                flat.update({f"chain_{k}": v for k, v in chain.items() if not isinstance(v, dict)})
+            rows.append(flat)
+        return rows
 
     def to_dataframe(self, what: str = "dataflows") -> Any:
         """A pandas DataFrame of :meth:`to_records` (pandas is optional)."""

@@ -43,7 +43,7 @@ def simple_paths(
     Paths are generated backwards from the consumer (so that ``inputs`` prunes
     at once) and yielded in a deterministic order. Their number can grow
     exponentially with the graph: callers that must stay fast use
-    :mod:`sla_sea.coincidence`'s instance propagation instead.
+    :mod:`sla_sea.analysis.coincidence`'s instance propagation instead.
     """
     allowed = reachable(sla, source)
     if consumer not in allowed:

@@ -13,7 +13,7 @@ A models module defines::
 
 returning a fresh implementation for every model of the SLA, and optionally::
 
-    SCENARIOS: Mapping[int, sla_sea.metrics.Scenario]
+    SCENARIOS: Mapping[int, sla_sea.engines.metrics.Scenario]
 
 describing what ``--scenario N`` runs and measures.
 """

@@ -1,7 +1,7 @@
 """The checker: every constraint of an SLA against an SEA, with explanations.
 
 Three levels, as in jsonschema's validator protocol: :func:`iter_diagnostics`
-yields the problems, :func:`check` returns a :class:`~sla_sea.report.Report`
+yields the problems, :func:`check` returns a :class:`~sla_sea.analysis.report.Report`
 with every figure, :func:`is_valid` answers yes or no. All are pure.
 """
 
@@ -10,23 +10,24 @@ from __future__ import annotations
 from collections.abc import Collection, Iterator
 from dataclasses import dataclass, replace
 
-from sla_sea.chains import ChainMetrics, chain_metrics
-from sla_sea.coincidence import (
+from sla_sea.analysis.chains import ChainMetrics, chain_metrics
+from sla_sea.analysis.coincidence import (
     DEFAULT_MAX_PATHS,
     CoincidenceResult,
     check_coincidence,
 )
+from sla_sea.analysis.exchange import exchange_warnings
+from sla_sea.analysis.explain import explain
+from sla_sea.analysis.graph import GraphIndex, graph_index
+from sla_sea.analysis.hints import MoveVetter
+from sla_sea.analysis.latency import PathLatency, dataflow_latency, path_latency, scan_path
+from sla_sea.analysis.report import Report
+from sla_sea.analysis.verdicts import LatencyResult
+from sla_sea.analysis.wiring import port_warnings
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label, Severity
-from sla_sea.exchange import exchange_warnings
-from sla_sea.explain import explain
-from sla_sea.graph import GraphIndex, graph_index
-from sla_sea.hints import MoveVetter
-from sla_sea.latency import PathLatency, dataflow_latency, path_latency, scan_path
 from sla_sea.model import Dataflow, LatencyConstraint, Sea, Sla
-from sla_sea.report import LatencyResult, Report
 from sla_sea.semantics.chain import DEFAULT_MAX_INSTANCES
 from sla_sea.semantics.clock import hyperperiod
-from sla_sea.wiring import port_warnings
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,7 +37,7 @@ class CheckOptions:
     max_instances: int = DEFAULT_MAX_INSTANCES
     max_paths: int = DEFAULT_MAX_PATHS
     #: Re-check the system under each move a `help:` would propose (see
-    #: :mod:`sla_sea.hints`); without it no move is proposed, which a caller
+    #: :mod:`sla_sea.analysis.hints`); without it no move is proposed, which a caller
     #: that needs only the verdicts (the allocator's loop) may prefer.
     verify_help: bool = True
 
