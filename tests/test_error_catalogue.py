@@ -23,7 +23,7 @@ from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
 ROOT = FsPath(__file__).resolve().parents[1]
 SRC = ROOT / "src/sla_sea"
 DOC = ROOT / "docs/errors.md"
-CODE_LITERAL = re.compile(r"[\"']([EW][0-9]{3})[\"']")
+CODE_LITERAL = re.compile(r"[\"']([EWN][0-9]{3})[\"']")
 
 _M = "sla: x\ntime_unit: ms\n"
 _AB = _M + "models:\n  A: {period: 10, outputs: [t]}\n  B: {period: 10, inputs: [a]}\n"
@@ -168,9 +168,58 @@ _SSD = (
     '<osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation>'
     "</ssd:Annotations></ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n"
 )
-_ONE_SIM = '<Simulators><Simulator name="A" source="a.fmu" stepSize="{step}"/></Simulators>\n'
+_BASE = "<BaseStepSize>0.01</BaseStepSize>\n"
+_ONE_SIM = (
+    _BASE + '<Simulators><Simulator name="A" source="a.fmu" stepSize="{step}"/></Simulators>\n'
+)
 _STRUCT = "sla: x\ntime_unit: ms\nstructure: {file}\n"
+#: An SSD whose component has no step anywhere (SSP has none of its own).
+_BARE_SSD = (
+    '<ssd:SystemStructureDescription name="s" version="1.0"'
+    ' xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">\n'
+    '<ssd:System name="top"><ssd:Elements>\n<ssd:Component name="A" source="a.fmu"/>\n'
+    "</ssd:Elements></ssd:System>\n</ssd:SystemStructureDescription>\n"
+)
 _AB_SEA = "sea: s\nprocessors: {lp1: [A], lp2: [B]}\n"
+_A_SEA = "sea: s\nprocessors: {lp1: [A]}\n"
+
+_TWO_SIMS = (
+    '<Simulators><Simulator name="A" source="a.fmu"/><Simulator name="B" source="b.fmu"/>'
+    "</Simulators>\n"
+)
+_SSD_HEAD = (
+    '<ssd:SystemStructureDescription name="s" version="1.0"'
+    ' xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"'
+    ' xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">\n'
+)
+#: Two tools' step sizes: libcosim's base step 10 ms, OMSimulator's master 5 ms.
+_SSD_STEPS = (
+    _SSD_HEAD + '<ssd:System name="top"><ssd:Elements><ssd:Component name="A" source="a.fmu"/>'
+    '</ssd:Elements>\n<ssd:Annotations><ssc:Annotation type="org.openmodelica">'
+    '<oms:SimulationInformation xmlns:oms="https://raw.githubusercontent.com/OpenModelica/'
+    'OMSimulator/master/schema/oms.xsd">\n<oms:FixedStepMaster description="oms-ma"'
+    ' stepSize="0.005"/></oms:SimulationInformation></ssc:Annotation></ssd:Annotations>'
+    "</ssd:System>\n<ssd:DefaultExperiment><ssd:Annotations>"
+    '<ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">'
+    '<osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation>'
+    "</ssd:Annotations></ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n"
+)
+#: `A.y` feeds the system's own output: the configuration's boundary, no dataflow.
+_SSD_OUT = (
+    _SSD_STEPS.replace(
+        '<ssd:System name="top"><ssd:Elements><ssd:Component name="A" source="a.fmu"/>',
+        '<ssd:System name="top"><ssd:Connectors><ssd:Connector name="out" kind="output"/>'
+        '</ssd:Connectors><ssd:Elements><ssd:Component name="A" source="a.fmu"><ssd:Connectors>'
+        '<ssd:Connector name="y" kind="output"/></ssd:Connectors></ssd:Component>',
+    )
+    .replace(
+        "</ssd:Elements>\n<ssd:Annotations>",
+        '</ssd:Elements>\n<ssd:Connections><ssd:Connection startElement="A" startConnector="y"'
+        ' endConnector="out"/></ssd:Connections><ssd:Annotations>',
+    )
+    .replace(' stepSize="0.005"', ' stepSize="0.01"')
+)
 
 #: code -> files written beside `model.yaml` (the model is then loaded from disk).
 FILES: dict[str, dict[str, str]] = {
@@ -184,13 +233,12 @@ FILES: dict[str, dict[str, str]] = {
     "E124": {
         "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="-1") + "</OspSystemStructure>\n"
     },
-    "E125": {
+    "E125": {"SystemStructure.ssd": _BARE_SSD},
+    "E126": {
         "OspSystemStructure.xml": _OSP
+        + "<BaseStepSize>1e-10</BaseStepSize>\n"
         + '<Simulators><Simulator name="A" source="a.fmu"/></Simulators>\n'
         + "</OspSystemStructure>\n"
-    },
-    "E126": {
-        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="1e-10") + "</OspSystemStructure>\n"
     },
     "E127": {
         "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="0.01") + "</OspSystemStructure>\n"
@@ -202,10 +250,7 @@ FILES: dict[str, dict[str, str]] = {
         + "</OspSystemStructure>\n"
     },
     "W406": {
-        "OspSystemStructure.xml": _OSP
-        + "<BaseStepSize>0.01</BaseStepSize>\n"
-        + _ONE_SIM.format(step="0.025")
-        + "</OspSystemStructure>\n"
+        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="0.025") + "</OspSystemStructure>\n"
     },
     "W404": {
         "SystemStructure.ssd": _SSD.format(
@@ -213,6 +258,34 @@ FILES: dict[str, dict[str, str]] = {
         )
     },
     "W405": {"SystemStructure.ssd": _SSD.format(b_type="Integer", extra="")},
+    "W420": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + "<Algorithm>ecco</Algorithm>\n"
+        + '<Simulators><Simulator name="A" source="a.fmu"/></Simulators>\n'
+        + "</OspSystemStructure>\n"
+    },
+    "W421": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _TWO_SIMS
+        + '<Connections><VariableConnection><Variable simulator="A" name="y" causality="input"/>'
+        + '<Variable simulator="B" name="u"/></VariableConnection></Connections>\n'
+        + "</OspSystemStructure>\n"
+    },
+    "W422": {"SystemStructure.ssd": _SSD_STEPS},
+    "N501": {
+        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="0.0") + "</OspSystemStructure>\n"
+    },
+    "N502": {"SystemStructure.ssd": _SSD_OUT},
+    "N503": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _TWO_SIMS
+        + '<Connections><VariableConnection><Variable simulator="A" name="y"/>'
+        + '<Variable simulator="B" name="u"/></VariableConnection></Connections>\n'
+        + "</OspSystemStructure>\n"
+    },
 }
 TRIGGERS.update(
     {
@@ -221,7 +294,7 @@ TRIGGERS.update(
         "E122": (_STRUCT.format(file="system.ssp"), None, LoadLimits()),
         "E123": (_STRUCT.format(file="other.xml"), None, LoadLimits()),
         "E124": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
-        "E125": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
+        "E125": (_STRUCT.format(file="SystemStructure.ssd"), None, LoadLimits()),
         "E126": ("sla: x\nstructure: OspSystemStructure.xml\n", None, LoadLimits()),
         "E127": (
             _STRUCT.format(file="OspSystemStructure.xml") + "models: {A: {period: 20}}\n",
@@ -246,6 +319,12 @@ TRIGGERS.update(
             LoadLimits(),
         ),
         "W405": (_STRUCT.format(file="SystemStructure.ssd"), _AB_SEA, LoadLimits()),
+        "W420": (_STRUCT.format(file="OspSystemStructure.xml"), _A_SEA, LoadLimits()),
+        "W421": (_STRUCT.format(file="OspSystemStructure.xml"), _AB_SEA, LoadLimits()),
+        "W422": (_STRUCT.format(file="SystemStructure.ssd"), _A_SEA, LoadLimits()),
+        "N501": (_STRUCT.format(file="OspSystemStructure.xml"), _A_SEA, LoadLimits()),
+        "N502": (_STRUCT.format(file="SystemStructure.ssd"), _A_SEA, LoadLimits()),
+        "N503": (_STRUCT.format(file="OspSystemStructure.xml"), _AB_SEA, LoadLimits()),
     }
 )
 
@@ -264,7 +343,7 @@ def emitted_codes() -> set[str]:
 
 def documented() -> dict[str, str]:
     """``## E101 `yaml-syntax` `` headings of docs/errors.md -> the name they give."""
-    heads = re.findall(r"^## ([EW][0-9]{3}) `([a-z0-9-]+)`", DOC.read_text(encoding="utf-8"), re.M)
+    heads = re.findall(r"^## ([EWN][0-9]{3}) `([a-z0-9-]+)`", DOC.read_text(encoding="utf-8"), re.M)
     return dict(heads)
 
 
@@ -297,9 +376,10 @@ class TestCatalogue:
         assert documented() == CODES
 
     def test_headings_are_in_code_order(self) -> None:
-        """The catalogue lists codes in ascending order, so a reader can scan it."""
+        """The catalogue lists codes in ascending order of their numbers (E1xx-E3xx, W4xx,
+        N5xx), so a reader can scan it."""
         heads = list(documented())
-        assert heads == sorted(heads)
+        assert heads == sorted(heads, key=lambda code: code[1:])
 
     def test_every_emitted_code_has_a_trigger(self) -> None:
         """Each code the code base can emit has an input below; reserved codes have none."""

@@ -458,24 +458,35 @@ class TestThirdPartyConstructs:
         assert exc.value.diagnostics[0].help == "did you mean `engine`?"
 
 
+#: `a` steps every 10 ms (its hint, no base step to round it onto); `b.1` has no step at all
+#: (SSP has none of its own; an OSP-IS file always has one: libcosim's default base step).
 _TWO = (
-    f"<OspSystemStructure {_OSP_NS}>\n<Simulators>\n"
-    '<Simulator name="a" source="a.fmu" stepSize="0.01"/>\n'
-    '<Simulator name="b.1" source="b.fmu"/>\n</Simulators>\n<Connections>\n'
-    '<VariableConnection><Variable simulator="a" name="y"/>'
-    '<Variable simulator="b.1" name="u"/></VariableConnection>\n'
-    "</Connections></OspSystemStructure>\n"
+    '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/'
+    'SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" name="t" version="1.0">\n'
+    '<ssd:System name="t"><ssd:Elements>\n'
+    '<ssd:Component name="a" source="a.fmu"><ssd:Connectors><ssd:Connector name="y"'
+    ' kind="output"/></ssd:Connectors><ssd:Annotations><ssc:Annotation'
+    ' type="com.opensimulationplatform"><osp:StepSizeHint value="0.01"/></ssc:Annotation>'
+    "</ssd:Annotations></ssd:Component>\n"
+    '<ssd:Component name="b.1" source="b.fmu"><ssd:Connectors><ssd:Connector name="u"'
+    ' kind="input"/></ssd:Connectors></ssd:Component>\n'
+    "</ssd:Elements><ssd:Connections>\n"
+    '<ssd:Connection startElement="a" startConnector="y" endElement="b.1" endConnector="u"/>\n'
+    "</ssd:Connections></ssd:System></ssd:SystemStructureDescription>\n"
 )
 
 
 class TestStructureKey:
     def _load(self, tmp_path: FsPath, yaml_text: str) -> object:
-        (tmp_path / "OspSystemStructure.xml").write_text(_TWO)
-        (tmp_path / "model.yaml").write_text(yaml_text)
+        (tmp_path / "SystemStructure.ssd").write_text(_TWO)
+        (tmp_path / "model.yaml").write_text(
+            yaml_text.replace("OspSystemStructure.xml", "SystemStructure.ssd")
+        )
         return load_sla(tmp_path / "model.yaml")
 
     def test_model_file_fills_a_missing_period_and_extends(self, tmp_path: FsPath) -> None:
-        """`b.1` has no step size (no stepSize, no BaseStepSize, no FMU): the model file
+        """`b.1` has no step size (no annotation, no FMU): the model file
         gives it, adds an output port, a new model and a dataflow; the path keeps the
         configuration's spelling, quoted."""
         sla = self._load(
@@ -501,6 +512,7 @@ class TestStructureKey:
         (d,) = exc.value.diagnostics
         assert (d.code, d.span.line if d.span else 0) == ("E125", 4)
         assert d.help is not None and "`periods: {b.1: 10}`" in d.help
+        assert "`sla import --step-size 10ms`" in d.help
 
     def test_second_feed_is_located_in_both_files(self, tmp_path: FsPath) -> None:
         with pytest.raises(LoadError) as exc:
@@ -514,8 +526,8 @@ class TestStructureKey:
         assert d.code == "E206" and d.span is not None
         assert (d.span.file, d.span.line) == (str(tmp_path / "model.yaml"), 5)
         (first,) = d.secondary
-        # Line 7 of `_TWO`: its `VariableConnection`.
-        assert (first.span.file, first.span.line) == (str(tmp_path / "OspSystemStructure.xml"), 7)
+        # Line 6 of `_TWO`: its `Connection`.
+        assert (first.span.file, first.span.line) == (str(tmp_path / "SystemStructure.ssd"), 6)
 
     def test_redeclared_port_is_a_clash(self, tmp_path: FsPath) -> None:
         with pytest.raises(LoadError) as exc:
@@ -526,7 +538,7 @@ class TestStructureKey:
             )
         (d,) = exc.value.diagnostics
         assert d.code == "E127"
-        assert d.secondary[0].span.file == str(tmp_path / "OspSystemStructure.xml")
+        assert d.secondary[0].span.file == str(tmp_path / "SystemStructure.ssd")
 
 
 def test_check_quotes_the_configuration_in_diagnostics(
@@ -535,7 +547,7 @@ def test_check_quotes_the_configuration_in_diagnostics(
     """A W403 located in the OSP-IS file is shown with its line and a caret under the
     `<VariableConnection>` start tag, as YAML diagnostics are."""
     (tmp_path / "OspSystemStructure.xml").write_text(
-        f"<OspSystemStructure {_OSP_NS}>\n<Simulators>\n"
+        f"<OspSystemStructure {_OSP_NS}>\n<BaseStepSize>0.01</BaseStepSize><Simulators>\n"
         '<Simulator name="p" source="p.fmu" stepSize="0.02"/>\n'
         '<Simulator name="c" source="c.fmu" stepSize="0.05"/>\n</Simulators>\n<Connections>\n'
         '  <VariableConnection><Variable simulator="p" name="t"/>'
@@ -555,14 +567,17 @@ def test_check_quotes_the_configuration_in_diagnostics(
 
 
 def test_output_to_output_connection_is_e204(tmp_path: FsPath) -> None:
-    """An SSP connection from an output to another component's output, located at the end."""
+    """An SSP connection from an output to another component's output, located at it."""
     ssd = _SSD_TWO.replace('kind="input"', 'kind="output"')
     (tmp_path / "SystemStructure.ssd").write_text(ssd)
     with pytest.raises(LoadError) as exc:
         read_structure(tmp_path / "SystemStructure.ssd")
     (d,) = exc.value.diagnostics
     assert d.code == "E204"
-    assert d.message == "connection `a.y -> b.u` joins output to output"
+    assert d.message == (
+        "connection `a.y` - `b.u` joins the output `a.y` and the output `b.u`:"
+        " no data can flow between them"
+    )
     assert d.span is not None and d.span.line == 4
 
 
@@ -599,7 +614,7 @@ _SSD_TWO = (
     '<ssd:DefaultExperiment><ssd:Annotations><ssc:Annotation xmlns:ssc="http://ssp-standard.org/'
     'SSP1/SystemStructureCommon" type="com.opensimulationplatform"><osp:Algorithm'
     ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"><osp:FixedStepAlgorithm'
-    ' stepSize="0.01"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
+    ' baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
     "</ssd:DefaultExperiment></ssd:SystemStructureDescription>\n"
 )
 
@@ -626,14 +641,14 @@ def test_structure_from_a_list_of_fmus(tmp_path: FsPath) -> None:
 
 def test_periods_key_fills_missing_periods(tmp_path: FsPath) -> None:
     """`periods:` gives `b.1` its period; naming a non-component is E201 with a hint."""
-    (tmp_path / "OspSystemStructure.xml").write_text(_TWO)
+    (tmp_path / "SystemStructure.ssd").write_text(_TWO)
     (tmp_path / "model.yaml").write_text(
-        "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\nperiods: {b.1: 30}\n"
+        "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\nperiods: {b.1: 30}\n"
     )
     sla = load_sla(tmp_path / "model.yaml")
     assert [(m.name, m.period) for m in sla.models] == [("a", 10), ("b.1", 30)]
     (tmp_path / "model.yaml").write_text(
-        "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\nperiods: {b.2: 30}\n"
+        "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\nperiods: {b.2: 30}\n"
     )
     with pytest.raises(LoadError) as exc:
         load_sla(tmp_path / "model.yaml")

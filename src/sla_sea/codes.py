@@ -4,7 +4,8 @@ A code never changes meaning once released; the kebab-case name says what is
 wrong, so that a reader of ``concise`` output or a CI log knows the fault
 without looking it up. Ranges: ``E1xx`` the YAML text and its structure,
 ``E2xx`` references and semantics of the inputs (both from the loader),
-``E3xx`` constraint violations (from the checker), ``W4xx`` warnings.
+``E3xx`` constraint violations (from the checker), ``W4xx`` warnings, ``N5xx``
+notes (how a configuration was read where it leaves a choice open).
 """
 
 from __future__ import annotations
@@ -68,4 +69,11 @@ CODES: dict[str, str] = {
     "W406": "effective-step-size",
     "W407": "unconnected-input",
     "W408": "unread-output",
+    "W420": "variable-step",
+    "W421": "contradicted-direction",
+    "W422": "conflicting-step-sizes",
+    # N5xx: notes: how the reader read what the file leaves open (never fail a run).
+    "N501": "step-size-reading",
+    "N502": "system-boundary",
+    "N503": "assumed-direction",
 }

@@ -4,15 +4,19 @@ Law: for every input file, ``read_structure`` returns a structure, or raises
 ``LoadError`` whose every diagnostic has a file, a line >= 1 and a message. No other
 exception, no hang. Inputs: mutations of valid configurations (truncation, byte flips,
 inserted markup, entity references and declarations, huge attributes), random bytes,
-and zip archives with bad members (missing, corrupt, lying about their size).
+zip archives with bad members (missing, corrupt, lying about their size), and every
+time of a configuration replaced by hostile numbers (exponents of a billion, digit
+strings of 100,000, signs, and the exactly-at-the-bound cases).
 """
 
 from __future__ import annotations
 
 import random
+import re
 import struct
 import tempfile
 import zipfile
+from fractions import Fraction
 from pathlib import Path as FsPath
 
 import pytest
@@ -21,6 +25,7 @@ from hypothesis import strategies as st
 
 from sla_sea.diagnostics import LoadError
 from sla_sea.importers import read_structure
+from sla_sea.importers.units import MAX_SECONDS, parse_time
 from sla_sea.loader import LoadLimits
 from tests.fuzz.harness import deadline
 
@@ -44,8 +49,21 @@ INSERTS = (
     b'<VariableConnection><Variable simulator="x"/></VariableConnection>',
     b'<ssd:Connection startElement="nowhere" startConnector="y"/>',
     b'stepSize="-1e400"',
+    b'stepSize="1e-99999999"',
+    b'stepSize="1e999999999"',
+    b'stepSize="0.' + b"1" * 100_000 + b'"',
+    b"<BaseStepSize>1e-99999999</BaseStepSize>",
+    b'<osp:StepSizeHint value="9e999999999"/>',
+    b'baseStepSize="' + b"9" * 5000 + b'"',
     b"\xff\xfe",
     b"\x00",
+)
+#: Where a configuration writes a time: its attribute or element text, by pattern.
+TIME_SITES = (
+    (rb'stepSize="[^"]*"', b'stepSize="%s"'),
+    (rb"<BaseStepSize>[^<]*</BaseStepSize>", b"<BaseStepSize>%s</BaseStepSize>"),
+    (rb'baseStepSize="[^"]*"', b'baseStepSize="%s"'),
+    (rb'intervalDecimal="[^"]*"', b'intervalDecimal="%s"'),
 )
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 LIMITS = LoadLimits(max_bytes=1 << 20, max_nodes=20_000, max_depth=50)
@@ -77,7 +95,43 @@ def _assert_property(path: FsPath) -> None:
                 assert d.message and d.span is not None and d.span.line >= 1, d
 
 
+def hostile_numbers() -> st.SearchStrategy[str]:
+    """Numbers a hostile file writes: huge exponents, long digit strings, and plain ones."""
+    digits = st.text("0123456789", min_size=1, max_size=120_000)
+    exponent = st.integers(-(10**12), 10**12).map(str) | st.text("0123456789", max_size=40)
+    return st.one_of(
+        st.builds(lambda m, e: f"{m}e{e}", st.sampled_from(["1", "9.5", "-1", "0"]), exponent),
+        st.builds(lambda d: f"0.{d}", digits),
+        digits,
+        st.builds(
+            lambda d, e: f"{d}.{d}E{e}", st.text("0123456789", min_size=1, max_size=70), exponent
+        ),
+        st.sampled_from(["0.0", "-0", "1e-9", "1e-10", "9223372036854775807", "1e18", ".", "e5"]),
+    )
+
+
 class TestFuzzReaders:
+    @FUZZ
+    @given(st.sampled_from(sorted(SEEDS)), st.integers(0, len(TIME_SITES) - 1), hostile_numbers())
+    def test_hostile_numbers_in_every_time(self, name: str, site: int, number: str) -> None:
+        """Every time of a seed replaced by a hostile number: refused, located, at once."""
+        pattern, form = TIME_SITES[site]
+        data = re.sub(pattern, form.replace(b"%s", number.encode()), SEEDS[name])
+        with tempfile.TemporaryDirectory() as tmp:
+            path = FsPath(tmp) / name
+            path.write_bytes(data)
+            _assert_property(path)
+
+    @settings(max_examples=300, deadline=None)
+    @given(hostile_numbers())
+    def test_parse_time_is_bounded(self, number: str) -> None:
+        """A time, or the reason it is not one, for any text, within the deadline."""
+        with deadline(5):
+            value = parse_time(number)
+        assert isinstance(value, (str, Fraction))
+        if isinstance(value, Fraction):
+            assert abs(value) <= MAX_SECONDS
+
     @FUZZ
     @given(st.sampled_from(sorted(SEEDS)), st.integers(0, 2**32 - 1))
     def test_mutated_configurations(self, name: str, seed: int) -> None:

@@ -97,6 +97,13 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
         default=defaults.max_depth,
         help=f"refuse files nested deeper than this (default {defaults.max_depth})",
     )
+    p.add_argument(
+        "--max-elements",
+        type=limit,
+        default=defaults.max_elements,
+        help="refuse XML documents (SSP, OSP-IS, FMU model descriptions) with more elements"
+        f" (default {defaults.max_elements})",
+    )
 
 
 def _use_color(args: argparse.Namespace, stream: Any) -> bool:
@@ -137,7 +144,10 @@ def render(
 def run(args: argparse.Namespace) -> int:
     options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
     limits = LoadLimits(
-        max_bytes=args.max_bytes, max_nodes=args.max_nodes, max_depth=args.max_depth
+        max_bytes=args.max_bytes,
+        max_nodes=args.max_nodes,
+        max_depth=args.max_depth,
+        max_elements=args.max_elements,
     )
     if args.chains is not None:
         from sla_sea.cli import chains  # noqa: PLC0415 - only with --chains

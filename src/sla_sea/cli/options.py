@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from fractions import Fraction
 
 
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:
@@ -86,3 +87,29 @@ def host_port(text: str) -> str:
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
         raise _fail("HOST:PORT with a port from 1 to 65535", text)
     return text
+
+
+#: Seconds per unit of a step size written on the command line.
+_TIME_UNITS = {"s": Fraction(1), "ms": Fraction(1, 1000), "us": Fraction(1, 10**6)}
+_TIME_UNITS["ns"] = Fraction(1, 10**9)
+
+
+def step_size(text: str) -> Fraction:
+    """A step size: ``10ms``, ``0.01`` (seconds), ``0.01s``, ``100us``, ``5ns``; > 0.
+
+    The number is checked as every imported time is (bounded digits and exponent),
+    so a hostile value is refused before any arithmetic.
+    """
+    from sla_sea.importers.units import parse_time  # noqa: PLC0415 - stdlib only, cheap
+
+    body = text.strip()
+    scale = Fraction(1)
+    for unit in ("ms", "us", "ns", "s"):
+        if body.endswith(unit):
+            body, scale = body[: -len(unit)].strip(), _TIME_UNITS[unit]
+            break
+    value = parse_time(body)
+    if not isinstance(value, Fraction) or value <= 0:
+        why = f" ({value})" if isinstance(value, str) and body else ""
+        raise _fail(f"a step size > 0 such as 10ms or 0.01 (seconds){why}", text)
+    return value * scale

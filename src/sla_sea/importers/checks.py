@@ -15,7 +15,7 @@ from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic, Label, LoadError, Severity
 from sla_sea.importers.structure import Component, Connection, Connector, Structure, Timing
-from sla_sea.importers.units import parse_seconds
+from sla_sea.importers.units import parse_time, quote
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
 from sla_sea.loading.suggest import did_you_mean
@@ -42,6 +42,9 @@ _FAMILY = {
 }
 
 
+NANOSECOND = Fraction(1, 10**9)
+
+
 @dataclass(frozen=True, slots=True)
 class End:
     """One end of a raw connection: element and connector names, as written."""
@@ -54,24 +57,48 @@ class End:
 def time_value(
     text: str, span: Span, what: str, origin: str, report: Reporter, *, zero: bool = False
 ) -> Timing | None:
-    """A positive (non-negative with ``zero``) time in seconds, or an E124 error."""
-    value = parse_seconds(text)
-    if value is None or value < 0 or (value == 0 and not zero):
+    """A positive (non-negative with ``zero``) time in seconds, or an E124 error.
+
+    Bounded whatever the text (:func:`~sla_sea.importers.units.parse_time`).
+    """
+    value = parse_time(text)
+    if isinstance(value, Fraction) and 0 < value < NANOSECOND:
+        # One rule for every route: libcosim counts whole nanoseconds (this would be 0 ns),
+        # and so does the SLA at its finest unit.
         report.error(
-            "E124",
-            f"{what} `{text}` is not a {'non-negative' if zero else 'positive'} time in seconds",
+            "E126",
+            f"{what} `{quote(text)}` is below 1 ns",
             span,
-            "invalid time",
-            help="write a decimal number of seconds, e.g. `0.01` or `1e-3`",
+            "below 1 ns",
+            help="sla_sea, like libcosim, counts time in whole nanoseconds at the finest:"
+            " write at least `1e-9`",
         )
         return None
-    return Timing(Fraction(value), span, origin)
+    if isinstance(value, Fraction) and (value > 0 or (value == 0 and zero)):
+        return Timing(value, span, origin)
+    kind = "non-negative" if zero else "positive"
+    reason = value if isinstance(value, str) else ("it is zero" if value == 0 else "it is negative")
+    report.error(
+        "E124",
+        f"{what} `{quote(text)}` is not a {kind} time in seconds: {reason}",
+        span,
+        "invalid time",
+        help="write a decimal number of seconds, e.g. `0.01` or `1e-3`",
+    )
+    return None
 
 
 def warning(
     code: str, message: str, span: Span, label: str = "", help_text: str | None = None
 ) -> Diagnostic:
     return Diagnostic(code, message, Severity.WARNING, Label(span, label), help=help_text)
+
+
+def note(
+    code: str, message: str, span: Span, label: str = "", help_text: str | None = None
+) -> Diagnostic:
+    """A located note: how the reader read what the file leaves open (never fails a run)."""
+    return Diagnostic(code, message, Severity.NOTE, Label(span, label), help=help_text)
 
 
 def unknown_construct(element: Element, where: str) -> Diagnostic:
@@ -101,6 +128,11 @@ class Builder:
         self.ports: dict[str, dict[str, Connector]] = {}
         self.connections: list[Connection] = []
         self.fed: dict[tuple[str, str], Connection] = {}
+        #: Connections whose direction came from the element order (no port known).
+        self.assumed: list[Connection] = []
+        #: Inputs no model feeds but something else does (the system's own input, a
+        #: parameter): what feeds them, for W404.
+        self.fed_by: dict[tuple[str, str], str] = {}
 
     def add(self, component: Component, *, ports_known: bool = True) -> None:
         first = self.components.get(component.name)
@@ -118,6 +150,12 @@ class Builder:
         self.ports[component.name] = {c.name: c for c in component.connectors}
         if not ports_known:
             self.inferred.add(component.name)
+
+    def ensure_port(self, component: str, port: Connector) -> None:
+        """Declare ``port`` on a component unless it has a connector of that name."""
+        ports = self.ports.get(component)
+        if ports is not None and port.name not in ports:
+            ports[port.name] = port
 
     def _connector(self, end: End, kind: str | None) -> Connector | None:
         ports = self.ports.get(end.element)
@@ -145,20 +183,63 @@ class Builder:
             )
         return found
 
-    def connect(self, a: End, b: End, span: Span, *, directed: bool) -> None:
-        """Connect ``a`` and ``b`` (``a`` the start if ``directed``, else by causality)."""
-        known_a = a.element in self.ports and a.element not in self.inferred
-        known_b = b.element in self.ports and b.element not in self.inferred
-        guess_a: str | None = "output"
-        if not directed and known_b and not known_a:
-            other = self.ports[b.element].get(b.connector)
-            guess_a = "input" if other is not None and other.kind == "output" else "output"
-        ca = self._connector(a, guess_a)
-        cb = self._connector(b, "input" if guess_a == "output" else "output")
+    def _known_kind(self, end: End) -> str | None:
+        """The kind of a connector whose component's ports are known (its FMU was read)."""
+        if end.element in self.inferred:
+            return None
+        port = self.ports.get(end.element, {}).get(end.connector)
+        return port.kind if port is not None else None
+
+    def _used_against_order(self, a: End, b: End, span: Span) -> bool:
+        """Without FMUs: did an earlier connection make ``a`` an input or ``b`` an output?"""
+        seen_a = self.ports.get(a.element, {}).get(a.connector)
+        seen_b = self.ports.get(b.element, {}).get(b.connector)
+        against = (seen_a is not None and seen_a.kind == "input") or (
+            seen_b is not None and seen_b.kind == "output"
+        )
+        if against:
+            end, kind = (
+                (a, "input") if seen_a is not None and seen_a.kind == "input" else (b, "output")
+            )
+            self.warnings.append(
+                warning(
+                    "W421",
+                    f"`{a.element}.{a.connector}` is listed first, so the element order makes it"
+                    f" the source, but an earlier connection makes `{end.element}.{end.connector}`"
+                    f" an {kind}:"
+                    f" read as `{b.element}.{b.connector} -> {a.element}.{a.connector}`",
+                    span,
+                    "listed against the order",
+                    "provide the FMUs (libcosim takes the direction from their causality),"
+                    " or list the output first",
+                )
+            )
+        return against
+
+    def connect(self, a: End, b: End, span: Span, *, directed: bool) -> Connection | None:
+        """Connect ``a`` and ``b``: ``a`` is the source if ``directed``, else by causality.
+
+        Undirected (OSP-IS), libcosim's rule: the first end is the source if its FMU
+        says it is an output, else the second is; without the first's FMU, the second's
+        causality decides; without either, the element order does (``assumed``), unless
+        an earlier connection already made an end an input or an output (W421).
+        """
+        by_order = False
+        if not directed:
+            kind_a, kind_b = self._known_kind(a), self._known_kind(b)
+            if kind_a is not None:
+                first_is_source = kind_a == "output"
+            elif kind_b is not None:
+                first_is_source = kind_b != "output"
+            else:
+                first_is_source = not self._used_against_order(a, b, span)
+                by_order = first_is_source
+            if not first_is_source:
+                a, b = b, a
+        ca = self._connector(a, "output")
+        cb = self._connector(b, "input")
         if ca is None or cb is None:
-            return
-        if not directed and ca.kind == "input" and cb.kind == "output":
-            a, b, ca, cb = b, a, cb, ca
+            return None
         if ca.kind != "output" or cb.kind != "input":
             wrong = a if ca.kind != "output" else b
             kind = ca.kind if ca.kind != "output" else cb.kind
@@ -170,7 +251,7 @@ class Builder:
                 f"{kind} here",
                 help="a connection goes from an output to an input",
             )
-            return
+            return None
         conn = Connection(a.element, a.connector, b.element, b.connector, span)
         first = self.fed.get((b.element, b.connector))
         if first is not None:
@@ -182,9 +263,11 @@ class Builder:
                 secondary=[Label(first.span, "first connection")],
                 help="an input is fed by at most one connection",
             )
-            return
+            return None
         self.fed[(b.element, b.connector)] = conn
         self.connections.append(conn)
+        if by_order:
+            self.assumed.append(conn)
         ta, tb = _FAMILY.get(ca.type or ""), _FAMILY.get(cb.type or "")
         if ta and tb and ta != tb:
             self.warnings.append(
@@ -197,20 +280,26 @@ class Builder:
                     "the master converts or refuses it; connect variables of one type",
                 )
             )
+        return conn
 
     def finish(self, base_step: Timing | None = None, exchange: str = "every-step") -> Structure:
         if self.report.diagnostics:
-            raise LoadError([*self.report.diagnostics, *self.warnings])
+            # With errors, the warnings may explain them; notes (how it was read) would not.
+            warnings = [w for w in self.warnings if w.severity is not Severity.NOTE]
+            raise LoadError([*self.report.diagnostics, *warnings])
         components: list[Component] = []
         for name, comp in self.components.items():
             connectors = tuple(self.ports[name].values())
             if name not in self.inferred:
                 for c in connectors:
-                    if c.kind == "input" and (name, c.name) not in self.fed:
+                    key = (name, c.name)
+                    if c.kind == "input" and key not in self.fed:
+                        by = self.fed_by.get(key)
                         self.warnings.append(
                             warning(
                                 "W404",
-                                f"input `{name}.{c.name}` is not connected",
+                                f"input `{name}.{c.name}` is not connected"
+                                + (f" to a model: {by}" if by else ""),
                                 c.span,
                                 "unconnected",
                                 "connect it, or ignore this if its start value is meant",

@@ -10,12 +10,13 @@ units, model structure) is irrelevant to timing and ignored.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 from sla_sea.diagnostics import Diagnostic, Label, LoadError, Severity
 from sla_sea.importers.archive import open_archive
+from sla_sea.importers.checks import time_value
 from sla_sea.importers.structure import Connector, Timing
-from sla_sea.importers.units import parse_seconds
 from sla_sea.importers.xmlsafe import Element, parse_xml
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
@@ -39,6 +40,7 @@ _FMI3_TYPES = frozenset(
     }
 )
 _FMI2_TYPES = frozenset({"Real", "Integer", "Boolean", "String", "Enumeration"})
+_PARAMETERS = ("parameter", "calculatedParameter", "structuralParameter")
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,6 +55,9 @@ class FmuInfo:
     warnings: tuple[Diagnostic, ...] = ()
     #: The FMU's `modelName` (libcosim finds `<modelName>_OspModelDescription.xml` by it).
     model_name: str = ""
+    #: Parameters by causality (`parameter`, `calculatedParameter`, `structuralParameter`):
+    #: what an SSP connection to one of them carries (initialisation values).
+    others: Mapping[str, str] = field(default_factory=dict)
 
 
 def read_fmu(source: str | bytes, label: str, limits: LoadLimits = LoadLimits()) -> FmuInfo:
@@ -85,6 +90,7 @@ def describe(root: Element, label: str) -> FmuInfo:
     version = root.get("fmiVersion", "") or ""
     fmi3 = version.startswith("3")
     connectors: list[Connector] = []
+    others: dict[str, str] = {}
     clocks: list[tuple[Timing, Timing | None]] = []
     variables = root.find("ModelVariables")
     for var in variables.children if variables is not None else ():
@@ -103,6 +109,8 @@ def describe(root: Element, label: str) -> FmuInfo:
         name = var.get("name")
         if causality in ("input", "output") and name:
             connectors.append(Connector(name, causality, vtype, var.span))  # type: ignore[arg-type]
+        elif causality in _PARAMETERS and name:
+            others[name] = causality
     period: Timing | None = None
     offset: Timing | None = None
     if clocks:
@@ -121,7 +129,7 @@ def describe(root: Element, label: str) -> FmuInfo:
     else:
         experiment = root.find("DefaultExperiment")
         if experiment is not None and experiment.get("stepSize") is not None:
-            period = _seconds(experiment, "stepSize", "FMU `DefaultExperiment stepSize`", report)
+            period = _suggested_step(experiment, label, warnings)
     if report.diagnostics:
         raise LoadError(report.diagnostics)
     return FmuInfo(
@@ -132,6 +140,7 @@ def describe(root: Element, label: str) -> FmuInfo:
         offset,
         tuple(warnings),
         root.get("modelName") or "",
+        others,
     )
 
 
@@ -147,19 +156,26 @@ def _clock(var: Element, report: Reporter) -> tuple[Timing, Timing | None] | Non
     return period, offset
 
 
+def _suggested_step(experiment: Element, label: str, warnings: list[Diagnostic]) -> Timing | None:
+    """The `DefaultExperiment stepSize`: a suggestion that masters of configurations do not
+    read, so a bad one is a warning (the period may well come from elsewhere)."""
+    scratch = Reporter()
+    step = _seconds(experiment, "stepSize", "FMU `DefaultExperiment stepSize`", scratch)
+    for problem in scratch.diagnostics:
+        warnings.append(
+            Diagnostic(
+                "W402",
+                f"`{label}`: {problem.message}; it is ignored",
+                Severity.WARNING,
+                problem.primary,
+                help="a period from the configuration or the model file does not need it",
+            )
+        )
+    return step
+
+
 def _seconds(
     element: Element, attr: str, origin: str, report: Reporter, *, zero: bool = False
 ) -> Timing | None:
     """A positive (or, with ``zero``, non-negative) time attribute, or an E124 error."""
-    text = element.get(attr) or ""
-    value = parse_seconds(text)
-    if value is None or value < 0 or (value == 0 and not zero):
-        report.error(
-            "E124",
-            f'`{attr}="{text}"` is not a {"non-negative" if zero else "positive"} time in seconds',
-            element.span,
-            "invalid time",
-            help=f'write e.g. `{attr}="0.01"`',
-        )
-        return None
-    return Timing(value, element.span, origin)
+    return time_value(element.get(attr) or "", element.span, f"`{attr}`", origin, report, zero=zero)

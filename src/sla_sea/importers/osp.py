@@ -1,12 +1,18 @@
 """OSP-IS ``OspSystemStructure.xml``: libcosim's simulators, step sizes and connections.
 
-Read: ``BaseStepSize``, ``Simulators/Simulator`` (``name``, ``source``,
-``stepSize``, ``InitialValues``), ``Connections/VariableConnection`` (and the
-older ``VariableConnections/ScalarConnection``). A simulator's ports come from
-its FMU's model description when the ``source`` file exists; otherwise from
-the connections that name it, the first ``Variable`` of a connection being the
-output. Group, signal and function connections are reported (W402), never
-silently dropped. libcosim's fixed-step algorithm transfers values only at
+Read: ``BaseStepSize`` (libcosim's default 0.1 s when absent), ``Algorithm``
+(``ecco``: one adaptive step, read as fixed at ``EccoConfiguration/StepSize``),
+``Simulators/Simulator`` (``name``, ``source``, ``stepSize``: zero or absent is
+every base step, any other value rounded as libcosim rounds it;
+``InitialValues``), ``Connections/VariableConnection`` (and the older
+``VariableConnections/ScalarConnection``). A simulator's ports come from its
+FMU's model description when the ``source`` file exists; otherwise from the
+connections that name it. A connection's direction is libcosim's
+(``connect_variables``): the first ``Variable``'s causality in its FMU; without
+the FMUs, the element order, said in a note. ``causality`` attributes are hints
+(W421 where they contradict); in a power bond they are ECCO's roles, not the
+data direction. Group, signal and function connections are reported (W402),
+never silently dropped. libcosim's fixed-step algorithm transfers values only at
 step boundaries common to both simulators: the structure says so in
 ``exchange = "common-steps"``.
 """
@@ -15,11 +21,12 @@ from __future__ import annotations
 
 import os
 
-from sla_sea.importers.checks import Builder, End, time_value, unknown_construct, warning
+from sla_sea.importers.checks import Builder, End, note, time_value, unknown_construct, warning
 from sla_sea.importers.fmu import read_fmu
 from sla_sea.importers.ospgroups import Group, pair, read_groups
-from sla_sea.importers.structure import Component, Connector, Structure, Timing
-from sla_sea.importers.units import show
+from sla_sea.importers.steps import LIBCOSIM_DEFAULT_BASE, libcosim_period
+from sla_sea.importers.structure import Component, Connection, Connector, Structure, Timing
+from sla_sea.importers.units import quote, show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
@@ -37,24 +44,23 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
     report = Reporter()
     b = Builder(file, "osp", report)
     b.warnings.extend(root.notes)
-    base: Timing | None = None
+    base = _base_step(root, b)
+    ecco: Timing | None = None
     for child in root.children:
-        if child.tag == "BaseStepSize":
-            base = time_value(
-                child.text, child.span, "`BaseStepSize`", "OSP `BaseStepSize`", report
-            )
-        elif child.tag == "Algorithm" and child.text not in ("", "fixedStep"):
+        if child.tag == "Algorithm" and child.text.lower() == "ecco":
+            ecco = _ecco(root, child, base, b)
+        elif child.tag == "Algorithm" and child.text.lower() not in ("", "fixedstep"):
             b.warnings.append(
                 warning(
                     "W402",
-                    f"algorithm `{child.text}` is not libcosim's fixed-step algorithm; the"
-                    " prediction assumes `fixedStep`",
+                    f"algorithm `{child.text}` is not one libcosim knows (`fixedStep`, `ecco`);"
+                    " the prediction assumes `fixedStep`",
                     child.span,
                     "other algorithm",
                 )
             )
         elif child.tag not in _TOP and child.tag not in _IGNORED_TOP:
-            if child.tag == "VariableConnections":
+            if child.tag in ("VariableConnections", "EccoConfiguration"):
                 continue
             b.warnings.append(unknown_construct(child, "`OspSystemStructure`"))
     simulators = root.find("Simulators")
@@ -63,16 +69,91 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
         if sim.tag != "Simulator":
             b.warnings.append(unknown_construct(sim, "`Simulators`"))
             continue
-        _simulator(sim, b, base, folder, limits=limits, groups=groups)
+        _simulator(sim, b, ecco or base, folder, limits=limits, groups=groups, ecco=ecco)
     functions = root.find("Functions")
     for fn in functions.children if functions is not None else ():
         b.warnings.append(unknown_construct(fn, "`Functions` (functions are not modelled)"))
+    bonds: set[str] = set()
     for conn in _connections(root):
         if conn.tag == "VariableGroupConnection":
             _group_connection(conn, b, groups)
         else:
-            _connection(conn, b)
+            _connection(conn, b, bonds)
+    if bonds:
+        b.ignored.append(
+            f"power bonds {', '.join(sorted(bonds))}: the `causality` attributes of their"
+            " `Variable`s are ECCO's bond roles, not the data direction (taken from the FMUs)"
+        )
+    _assumed_note(b.assumed, b)
     return b.finish(base, "common-steps")
+
+
+def _base_step(root: Element, b: Builder) -> Timing:
+    """`BaseStepSize`, or libcosim's default (0.1 s) with a note."""
+    element = root.find("BaseStepSize")
+    if element is not None:
+        base = time_value(
+            element.text, element.span, "`BaseStepSize`", "OSP `BaseStepSize`", b.report
+        )
+        if base is not None:
+            return base
+        return Timing(LIBCOSIM_DEFAULT_BASE, element.span, "OSP `BaseStepSize`")
+    b.warnings.append(
+        note(
+            "N501",
+            f"no `BaseStepSize`: libcosim's default, {show(LIBCOSIM_DEFAULT_BASE)},"
+            " is the base step",
+            root.span,
+            "no base step",
+            "write `<BaseStepSize>` to choose it",
+        )
+    )
+    return Timing(LIBCOSIM_DEFAULT_BASE, root.span, "libcosim's default `BaseStepSize`")
+
+
+def _ecco(root: Element, algorithm: Element, base: Timing, b: Builder) -> Timing:
+    """ECCO steps every simulator at one adaptive step: read as fixed at its initial value."""
+    config = root.find("EccoConfiguration")
+    bounds: dict[str, Timing | None] = {}
+    for tag in ("StepSize", "MinimumStepSize", "MaximumStepSize"):
+        element = config.find(tag) if config is not None else None
+        bounds[tag] = (
+            time_value(element.text, element.span, f"`{tag}`", f"ECCO `{tag}`", b.report)
+            if element is not None
+            else None
+        )
+    step = bounds["StepSize"] or base
+    low, high = bounds["MinimumStepSize"], bounds["MaximumStepSize"]
+    between = f" between {show(low.seconds)} and {show(high.seconds)}" if low and high else ""
+    b.warnings.append(
+        warning(
+            "W420",
+            f"algorithm `ecco` adapts one common step{between} as the simulation runs: the SLA"
+            f" assumes every simulator steps every {show(step.seconds)} (its initial"
+            " `StepSize`), and ignores the simulators' `stepSize` as ECCO does",
+            algorithm.span,
+            "variable step",
+            "the verdicts hold for that fixed step only; check the bounds of the adaptive step"
+            " with the model file's `periods`",
+        )
+    )
+    return Timing(step.seconds, step.span, "ECCO `StepSize` (assumed fixed)")
+
+
+def _assumed_note(assumed: list[Connection], b: Builder) -> None:
+    if not assumed:
+        return
+    b.warnings.append(
+        note(
+            "N503",
+            f"{len(assumed)} connection(s) read in element order, the first `Variable` as the"
+            f" source (`{assumed[0].label}` first): libcosim takes the direction from the FMUs'"
+            " causality, and their FMUs are absent",
+            assumed[0].span,
+            "direction from the element order",
+            "put the FMUs beside the configuration to read the direction libcosim uses",
+        )
+    )
 
 
 def _connections(root: Element) -> list[Element]:
@@ -87,11 +168,12 @@ def _connections(root: Element) -> list[Element]:
 def _simulator(
     sim: Element,
     b: Builder,
-    base: Timing | None,
+    base: Timing,
     folder: str,
     *,
     limits: LoadLimits,
     groups: dict[str, dict[str, Group] | None],
+    ecco: Timing | None,
 ) -> None:
     name = sim.get("name")
     if not name:
@@ -103,12 +185,7 @@ def _simulator(
             help='write `<Simulator name="..." source="model.fmu"/>`',
         )
         return
-    period: Timing | None = base
-    step = sim.get("stepSize")
-    if step is not None:
-        period = time_value(step, sim.span, f"`stepSize` of `{name}`", "OSP `stepSize`", b.report)
-        if period is not None and base is not None and period.seconds % base.seconds:
-            period = _effective(name, period, base, b)
+    period, hint = _step(sim, name, base, b, ecco=ecco is not None)
     source = sim.get("source")
     connectors: tuple[Connector, ...] = ()
     fmu_period = offset = None
@@ -148,12 +225,38 @@ def _simulator(
             fmu_period=fmu_period,
             offset=offset,
             initial=tuple(initial),
+            hint=hint,
         ),
         ports_known=known,
     )
 
 
-def _connection(conn: Element, b: Builder) -> None:
+def _step(
+    sim: Element, name: str, base: Timing, b: Builder, *, ecco: bool
+) -> tuple[Timing | None, Timing | None]:
+    """A simulator's period (libcosim's rounding of its `stepSize`) and the raw value."""
+    step = sim.get("stepSize")
+    if step is None:
+        return base, None
+    what = f"`stepSize` of `{name}`"
+    hint = time_value(step, sim.span, what, "OSP `stepSize`", b.report, zero=True)
+    if hint is None or ecco:
+        return base, hint
+    if hint.seconds == 0:
+        b.warnings.append(
+            note(
+                "N501",
+                f'`stepSize="{quote(step)}"` of `{name}`: libcosim steps it every base step'
+                f" ({show(base.seconds)})",
+                sim.span,
+                "every base step",
+                "write the step size, or leave `stepSize` out, which means the same",
+            )
+        )
+    return libcosim_period(hint, base, what, b.warnings), hint
+
+
+def _connection(conn: Element, b: Builder, bonds: set[str]) -> None:
     if conn.tag == "VariableConnection":
         ends = [v for v in conn.children if v.tag == "Variable"]
         if len(ends) != 2 or any(not v.get("simulator") or not v.get("name") for v in ends):
@@ -166,7 +269,12 @@ def _connection(conn: Element, b: Builder) -> None:
             )
             return
         a, z = (End(v.get("simulator") or "", v.get("name") or "", v.span) for v in ends)
-        b.connect(a, z, conn.span, directed=False)
+        made = b.connect(a, z, conn.span, directed=False)
+        bond = conn.get("powerBond")
+        if bond:
+            bonds.add(f"`{bond}`")
+        elif made is not None and _check_hints(ends, made, b) and made in b.assumed:
+            b.assumed.remove(made)  # the W421 says how it was read
     elif conn.tag == "ScalarConnection":
         src, dst = conn.find("Source"), conn.find("Target")
         if src is None or dst is None:
@@ -188,6 +296,29 @@ def _connection(conn: Element, b: Builder) -> None:
         )
     else:
         b.warnings.append(unknown_construct(conn, "the connections"))
+
+
+def _check_hints(ends: list[Element], made: Connection, b: Builder) -> bool:
+    """W421 where a `Variable`'s own `causality` attribute contradicts the direction read."""
+    contradicted = False
+    for var in ends:
+        said = var.get("causality")
+        name = (var.get("simulator"), var.get("name"))
+        role = "output" if name == (made.start, made.output) else "input"
+        if said in ("input", "output") and said != role:
+            b.warnings.append(
+                warning(
+                    "W421",
+                    f'`{name[0]}.{name[1]}` says `causality="{said}"`, but the connection is'
+                    f" read as `{made.label}`, which makes it an {role}",
+                    var.span,
+                    "contradicts the direction read",
+                    "libcosim takes the direction from the FMUs' causality, not from this"
+                    " attribute; correct the attribute, or the FMU",
+                )
+            )
+            contradicted = True
+    return contradicted
 
 
 def _group_connection(
@@ -233,21 +364,3 @@ def _group_connection(
         return
     for va, vb in pairs:
         b.connect(End(sa, va, ends[0].span), End(sb, vb, ends[1].span), conn.span, directed=False)
-
-
-def _effective(name: str, step: Timing, base: Timing, b: Builder) -> Timing:
-    """libcosim's rounding: a simulator steps every max(1, floor(stepSize / base)) base steps."""
-    factor = max(1, step.seconds // base.seconds)
-    effective = Timing(factor * base.seconds, step.span, "OSP `stepSize`, as libcosim rounds it")
-    b.warnings.append(
-        warning(
-            "W406",
-            f"`stepSize` of `{name}` ({show(step.seconds)}) is not a multiple of `BaseStepSize`"
-            f" ({show(base.seconds)}): libcosim steps it every {show(effective.seconds)}, and"
-            " so does the SLA",
-            step.span,
-            "rounded down",
-            "write a multiple of `BaseStepSize`",
-        )
-    )
-    return effective

@@ -1,14 +1,17 @@
 """SSP 1.0/2.0 ``.ssd`` (standalone or in an ``.ssp`` zip): components and connections.
 
 Nested systems are flattened: a component ``C`` of the nested system ``Sub``
-becomes the model ``Sub.C``. Connections that pass through a system's own
-connectors or a signal dictionary are followed to the components at both ends,
-so each SLA dataflow joins two components. Parameters, geometry and
-annotations other than the timing annotation are ignored (listed, never
-silently: see ``Structure.ignored``). The timing annotation is OSP's
-(``type="com.opensimulationplatform"``): ``osp:FixedStepAlgorithm`` in the
-``DefaultExperiment`` gives every component its period (``baseStepSize`` or
-``stepSize``), ``osp:StepSizeHint value`` on a component its own.
+becomes the model ``Sub.C``. Connections are read by the standard
+(:mod:`~sla_sea.importers.ssp_connections`): their direction comes from the
+connectors' kinds, and those that pass through systems' own connectors or a
+signal dictionary are followed to the components at both ends, so each SLA
+dataflow joins two components. Step sizes come from the tools' annotations
+(:mod:`~sla_sea.importers.ssp_steps`; SSP itself has none), in this order: a
+component's ``osp:StepSizeHint`` (rounded onto the base step as libcosim does),
+libcosim's ``osp:FixedStepAlgorithm``, the nearest enclosing system's
+OMSimulator (or 2018 draft) master step, an OMSimulator 3.x named solver, then
+the caller's default (``sla import --step-size``). Parameters, geometry and
+other annotations are ignored (listed, never silently: see ``Structure.ignored``).
 """
 
 from __future__ import annotations
@@ -16,16 +19,25 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from sla_sea.importers.checks import Builder, End, time_value, unknown_construct, warning
+from sla_sea.importers.checks import Builder, note, time_value, unknown_construct, warning
 from sla_sea.importers.fmu import FmuInfo
+from sla_sea.importers.ssp_connections import KINDS, Declared, Graph, Raw, RawEnd, resolve
+from sla_sea.importers.ssp_steps import (
+    Step,
+    named_solvers,
+    osp_annotations,
+    osp_base,
+    solver_reference,
+    system_step,
+    variable_step_warning,
+)
+from sla_sea.importers.steps import libcosim_period
 from sla_sea.importers.structure import Component, Connector, Structure, Timing
+from sla_sea.importers.units import show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
-from sla_sea.source import Span
 
-_OSP = "com.opensimulationplatform"
 _PORT_KINDS = ("input", "output")
-_PARAMETER_KINDS = ("parameter", "calculatedParameter", "structuralParameter", "constant", "local")
 _QUIET = frozenset(
     {
         "Annotations",
@@ -40,28 +52,47 @@ _QUIET = frozenset(
         "Units",
         "Enumerations",
         "Dimension",
+        "SimulationInformation",
     }
 )
 
-#: A node of the connection graph: (kind, qualified owner, connector).
-_Node = tuple[str, str, str]
 FmuReader = Callable[[str], FmuInfo | None]
 
 
 @dataclass(slots=True)
-class _Graph:
-    edges: dict[_Node, list[tuple[_Node, Span]]] = field(default_factory=dict)
-    #: Every connection in document order, so that dataflows keep the document's order.
-    order: list[tuple[_Node, _Node, Span]] = field(default_factory=list)
+class _Ctx:
+    b: Builder
+    g: Graph
+    fmus: FmuReader
+    #: libcosim's base step (`osp:FixedStepAlgorithm`), and the caller's default step.
+    osp: Timing | None
+    default: Timing | None
+    #: OMSimulator 3.x named solvers of the root.
+    solvers: dict[str, Step] = field(default_factory=dict)
+    #: Components given the caller's default step, for the note that says so.
+    defaulted: list[str] = field(default_factory=list)
+    #: The root system's master step (OMSimulator, the drafts), the base step without libcosim's.
+    root: Timing | None = None
 
 
-def read_ssd(root: Element, file: str, fmus: FmuReader) -> Structure:
-    """The structure of a parsed ``.ssd``; ``fmus(source)`` reads a component's FMU if present."""
+@dataclass(frozen=True, slots=True)
+class _Enclosing:
+    """What the enclosing systems say about their components' step."""
+
+    #: The nearest master's step (OMSimulator `FixedStepMaster`, a draft's), if any.
+    master: Step | None = None
+
+
+def read_ssd(
+    root: Element, file: str, fmus: FmuReader, *, default_step: Timing | None = None
+) -> Structure:
+    """The structure of a parsed ``.ssd``; ``fmus(source)`` reads a component's FMU if present.
+
+    ``default_step`` is the step of components the file gives none (``--step-size``).
+    """
     report = Reporter()
     b = Builder(file, "ssp", report)
     b.warnings.extend(root.notes)
-    base = _base_step(root, report)
-    graph = _Graph()
     for child in root.children:
         if child.tag not in ("System", "DefaultExperiment") and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, "`SystemStructureDescription`"))
@@ -75,68 +106,56 @@ def read_ssd(root: Element, file: str, fmus: FmuReader) -> Structure:
             help="an SSD holds one `<ssd:System>` with its elements and connections",
         )
         return b.finish()
-    _system(system, "", _Ctx(b, graph, base, fmus))
-    _resolve(graph, b)
-    return b.finish(base)
-
-
-def _base_step(root: Element, report: Reporter) -> Timing | None:
-    experiment = root.find("DefaultExperiment")
-    for algo in _osp_annotations(experiment, "Algorithm"):
-        fixed = algo.find("FixedStepAlgorithm")
-        if fixed is not None:
-            text = fixed.get("baseStepSize") or fixed.get("stepSize") or ""
-            return time_value(
-                text, fixed.span, "`FixedStepAlgorithm` step", "SSP OSP annotation", report
+    ctx = _Ctx(b, Graph(), fmus, osp_base(root, report, b.warnings), default_step)
+    ctx.solvers = named_solvers(system, report)
+    _system(system, "", ctx, _Enclosing())
+    resolve(ctx.g, b)
+    if ctx.defaulted and default_step is not None:
+        b.warnings.append(
+            note(
+                "N501",
+                f"{len(ctx.defaulted)} component(s) (`{ctx.defaulted[0]}` first) step every"
+                f" {show(default_step.seconds)}, the `--step-size` given: the configuration"
+                " gives them no step size",
+                b.components[ctx.defaulted[0]].span,
+                "step from `--step-size`",
             )
-    return None
+        )
+    return b.finish(ctx.osp or ctx.root or default_step)
 
 
-def _osp_annotations(element: Element | None, tag: str) -> list[Element]:
-    if element is None:
-        return []
-    holder = element.find("Annotations")
-    found: list[Element] = []
-    for ann in holder.children if holder is not None else ():
-        if ann.tag == "Annotation" and ann.get("type") == _OSP:
-            found.extend(ann.findall(tag))
-    return found
-
-
-@dataclass(frozen=True, slots=True)
-class _Ctx:
-    b: Builder
-    g: _Graph
-    base: Timing | None
-    fmus: FmuReader
-
-
-def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
-    b, g, base, fmus = ctx.b, ctx.g, ctx.base, ctx.fmus
+def _system(system: Element, prefix: str, ctx: _Ctx, outer: _Enclosing) -> None:
+    b = ctx.b
     here = prefix.rstrip(".")
+    enclosing = _step_of(system, here, ctx, outer)
+    if not here and enclosing.master is not None:
+        ctx.root = enclosing.master.timing
+    own: dict[str, Declared] = {}
     for conn in _children(system, "Connectors"):
-        if conn.get("kind") not in (*_PORT_KINDS, *_PARAMETER_KINDS):
+        kind = conn.get("kind") or ""
+        if kind not in KINDS and kind != "unspecified":
             b.warnings.append(
                 unknown_construct(conn, f"the connectors of `{here or 'the system'}`")
             )
+        own[conn.get("name") or ""] = Declared(kind, _type(conn), conn.span)
+    ctx.g.systems[here] = own
+    names: dict[str, tuple[str, str]] = {}
     for element in _children(system, "Elements"):
         name = element.get("name") or ""
         if element.tag == "Component":
-            _component(element, prefix + name, b, base, fmus)
+            names[name] = ("comp", prefix + name)
+            _component(element, prefix + name, ctx, enclosing)
         elif element.tag == "System":
-            _system(element, prefix + name + ".", ctx)
+            names[name] = ("sys", prefix + name)
+            _system(element, prefix + name + ".", ctx, enclosing)
         elif element.tag == "SignalDictionaryReference":
+            names[name] = ("dict", prefix + (element.get("dictionary") or ""))
             b.ignored.append(f"signal dictionary reference `{prefix}{name}`")
         else:
             b.warnings.append(
                 unknown_construct(element, f"the elements of `{here or 'the system'}`")
             )
-    kinds = {e.get("name") or "": e.tag for e in _children(system, "Elements")}
-    dictionaries = {
-        e.get("name") or "": e.get("dictionary") or ""
-        for e in _children(system, "Elements")
-        if e.tag == "SignalDictionaryReference"
-    }
+    ctx.g.elements[here] = names
     for conn in _children(system, "Connections"):
         if conn.tag != "Connection":
             b.warnings.append(unknown_construct(conn, "the connections"))
@@ -144,24 +163,44 @@ def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
         for extra in conn.children:
             if extra.tag not in _QUIET:
                 b.ignored.append(f"`{extra.tag}` of the connection at line {extra.span.line}")
-        ends: list[_Node] = []
-        for side in ("start", "end"):
-            element_name = conn.get(f"{side}Element")
-            connector = conn.get(f"{side}Connector") or ""
-            if element_name is None:
-                ends.append(("sys", here, connector))
-            elif kinds.get(element_name) == "System":
-                ends.append(("sys", prefix + element_name, connector))
-            elif kinds.get(element_name) == "SignalDictionaryReference":
-                ends.append(("dict", prefix + dictionaries[element_name], connector))
-            else:
-                ends.append(("comp", prefix + element_name, connector))
-        g.edges.setdefault(ends[0], []).append((ends[1], conn.span))
-        g.order.append((ends[0], ends[1], conn.span))
+        start = RawEnd(conn.get("startElement"), conn.get("startConnector") or "")
+        end = RawEnd(conn.get("endElement"), conn.get("endConnector") or "")
+        ctx.g.raw.append(Raw(here, start, end, conn.span))
     for child in system.children:
         known = ("Connectors", "Elements", "Connections", "SignalDictionaries")
         if child.tag not in known and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, f"system `{here or system.get('name')}`"))
+
+
+def _step_of(system: Element, here: str, ctx: _Ctx, outer: _Enclosing) -> _Enclosing:
+    """The enclosing step for this system's components, with W420/W422 where due."""
+    step = system_step(system, ctx.b.report)
+    if step is None:
+        return outer
+    where = f"system `{here}`" if here else "the root system"
+    if step.master:
+        if ctx.osp is not None and step.timing.seconds != ctx.osp.seconds:
+            ctx.b.warnings.append(
+                warning(
+                    "W422",
+                    f"{step.what} gives {where} a step of {show(step.timing.seconds)}, and"
+                    f" libcosim's `FixedStepAlgorithm` a base step of {show(ctx.osp.seconds)}:"
+                    " the SLA uses libcosim's",
+                    step.element.span,
+                    "another step size",
+                    "remove the annotation of the master that will not run the file",
+                )
+            )
+        if not step.exact:
+            ctx.b.warnings.append(variable_step_warning(step, where, step.timing))
+        return _Enclosing(step)
+    # A solver: its components exchange at the enclosing master's step, if any.
+    period = outer.master.timing if outer.master is not None else step.timing
+    if not step.exact or outer.master is not None:
+        ctx.b.warnings.append(variable_step_warning(step, where, period))
+    if outer.master is not None:
+        return outer
+    return _Enclosing(Step(step.timing, True, step.exact, step.what, step.element))
 
 
 def _children(element: Element, holder: str) -> tuple[Element, ...]:
@@ -169,40 +208,44 @@ def _children(element: Element, holder: str) -> tuple[Element, ...]:
     return found.children if found is not None else ()
 
 
-def _component(
-    element: Element, name: str, b: Builder, base: Timing | None, fmus: FmuReader
-) -> None:
+def _type(conn: Element) -> str | None:
+    return next((c.tag for c in conn.children if c.tag not in _QUIET), None)
+
+
+def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) -> None:
+    b = ctx.b
     connectors: list[Connector] = []
+    declared: dict[str, Declared] = {}
     for conn in _children(element, "Connectors"):
-        kind = conn.get("kind")
+        kind = conn.get("kind") or ""
         cname = conn.get("name") or ""
+        declared[cname] = Declared(kind, _type(conn), conn.span)
         if kind in _PORT_KINDS:
-            vtype = next((c.tag for c in conn.children if c.tag not in _QUIET), None)
-            connectors.append(Connector(cname, kind, vtype, conn.span))  # type: ignore[arg-type]
-        elif kind in _PARAMETER_KINDS:
+            connectors.append(Connector(cname, kind, _type(conn), conn.span))  # type: ignore[arg-type]
+        elif kind in KINDS:
             b.ignored.append(f"{kind} `{name}.{cname}`")
-        else:
+        elif kind != "unspecified":
             b.warnings.append(
                 warning(
                     "W402",
                     f"connector `{name}.{cname}` of kind `{kind}` is not modelled",
                     conn.span,
                     "ignored",
-                    "only `input` and `output` connectors carry dataflows",
+                    "SSP connector kinds are input, output, parameter, calculatedParameter,"
+                    " structuralParameter, constant, local, inout and unspecified",
                 )
             )
-    period = base
-    for hint in _osp_annotations(element, "StepSizeHint"):
-        period = time_value(
-            hint.get("value") or "", hint.span, "`StepSizeHint`", "SSP OSP annotation", b.report
-        )
     source = element.get("source")
-    info = fmus(source) if source else None
-    known = bool(connectors) or info is not None
-    if not connectors and info is not None:
+    info = ctx.fmus(source) if source else None
+    known = bool(declared) or info is not None
+    if not declared and info is not None:
         connectors = list(info.connectors)
+        declared = {c.name: Declared(c.kind, c.type, c.span) for c in info.connectors}
+        declared.update((n, Declared(k, None, element.span)) for n, k in info.others.items())
     if info is not None:
         b.warnings.extend(info.warnings)
+    ctx.g.components[name] = declared if known else None
+    period, hint = _period(element, name, ctx, enclosing)
     b.add(
         Component(
             name,
@@ -212,31 +255,38 @@ def _component(
             period=period,
             fmu_period=info.period if info else None,
             offset=info.offset if info else None,
+            hint=hint,
         ),
         ports_known=known,
     )
 
 
-def _resolve(g: _Graph, b: Builder) -> None:
-    """Follow every component output through system connectors and dictionaries."""
-    for start, target, span in g.order:
-        if start[0] == "comp":
-            for end, last in _reach(g, target, span, {start}):
-                b.connect(
-                    End(start[1], start[2], span),
-                    End(end[1], end[2], last),
-                    last,
-                    directed=True,
-                )
-
-
-def _reach(g: _Graph, node: _Node, span: Span, seen: set[_Node]) -> list[tuple[_Node, Span]]:
-    if node[0] == "comp":
-        return [(node, span)]
-    if node in seen:
-        return []
-    seen.add(node)
-    found: list[tuple[_Node, Span]] = []
-    for nxt, nspan in g.edges.get(node, ()):
-        found.extend(_reach(g, nxt, nspan, seen))
-    return found
+def _period(
+    element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing
+) -> tuple[Timing | None, Timing | None]:
+    """A component's period by the precedence of the module's docstring, and its hint."""
+    master = enclosing.master.timing if enclosing.master is not None else None
+    reference = solver_reference(element)
+    if reference is not None and reference in ctx.solvers:
+        named = ctx.solvers[reference]
+        if not named.exact:
+            ctx.b.warnings.append(variable_step_warning(named, f"component `{name}`", named.timing))
+        master = master or named.timing
+    base = ctx.osp or master or ctx.default
+    hint: Timing | None = None
+    for written in osp_annotations(element, "StepSizeHint"):
+        hint = time_value(
+            written.get("value") or "",
+            written.span,
+            f"`StepSizeHint` of `{name}`",
+            "SSP `osp:StepSizeHint`",
+            ctx.b.report,
+            zero=True,
+        )
+    if hint is not None:
+        if base is None:
+            return (hint if hint.seconds > 0 else None), hint
+        return libcosim_period(hint, base, f"`StepSizeHint` of `{name}`", ctx.b.warnings), hint
+    if base is ctx.default and base is not None:
+        ctx.defaulted.append(name)
+    return base, None

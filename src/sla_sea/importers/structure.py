@@ -47,13 +47,17 @@ class Component:
     source: str | None
     connectors: tuple[Connector, ...]
     span: Span
-    #: The configuration's own step size (OSP `stepSize`/`BaseStepSize`, SSP annotation).
+    #: The configuration's own step size as the default master runs it (OSP `stepSize`
+    #: or `BaseStepSize`, SSP annotations; libcosim's rounding onto the base step).
     period: Timing | None = None
     #: The FMU's suggestion (FMI 3 periodic clock, else `DefaultExperiment stepSize`).
     fmu_period: Timing | None = None
     offset: Timing | None = None
     #: Start values the configuration gives to variables (OSP `InitialValues`).
     initial: tuple[tuple[str, str, Span], ...] = ()
+    #: The component's own step as written, before any master rounds it (OSP `stepSize`,
+    #: zero included; SSP `osp:StepSizeHint`): each master rounds it its own way.
+    hint: Timing | None = None
 
     @property
     def inputs(self) -> tuple[Connector, ...]:
@@ -90,7 +94,8 @@ class Structure:
     warnings: tuple[Diagnostic, ...] = ()
     #: Ignored items (parameters, functions...) for `--verbose` listings.
     ignored: tuple[str, ...] = ()
-    #: The master's base step (OSP `BaseStepSize`, SSP OSP annotation), if given.
+    #: The master's base step (OSP `BaseStepSize`, or libcosim's default 0.1 s; the SSP
+    #: `osp:FixedStepAlgorithm`, else the system step an OMSimulator annotation gives).
     base_step: Timing | None = None
     #: How the source tool exchanges data between simulators: libcosim's
     #: fixed-step algorithm transfers values only at common step boundaries.

@@ -1,25 +1,34 @@
 """A :class:`Structure` as SLA pieces: integer periods, models, dataflows.
 
 Periods, in order of precedence: the configuration's own step size (OSP
-``stepSize``, else ``BaseStepSize``; the SSP OSP annotation), then a period the
-model file writes, then the FMU's (FMI 3 periodic clock, else
-``DefaultExperiment stepSize``). A model file period that contradicts the
-configuration is refused: the gate would check a system the tool does not run.
+``stepSize``, else ``BaseStepSize``; the SSP annotations; ``--step-size`` where
+the file has none), then a period the model file writes, then the FMU's (FMI 3
+periodic clock, else ``DefaultExperiment stepSize``). A model file period that
+contradicts the configuration is refused: the gate would check a system the tool
+does not run. Only the times used choose the unit: an FMU's unused
+``DefaultExperiment`` step (``0.0333...``) does not make the import fail.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import json
+import re
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
 
-from sla_sea.diagnostics import Label
-from sla_sea.importers.structure import Component, Structure
+from sla_sea.diagnostics import Diagnostic, Label, Severity
+from sla_sea.importers.structure import Component, Structure, Timing
 from sla_sea.importers.units import coarsest_unit, show, to_ticks
 from sla_sea.loading.reporter import Reporter
 from sla_sea.model import Dataflow, Model, Port
 from sla_sea.source import Span
+
+#: Largest tick count: the 64-bit logical time of the YAML files.
+MAX_TICKS = 2**63 - 1
+#: The origin the FMU reader gives a `DefaultExperiment stepSize`.
+_DEFAULT_EXPERIMENT = "FMU `DefaultExperiment stepSize`"
 
 
 @dataclass(frozen=True, slots=True)
@@ -32,11 +41,23 @@ class Timed:
     span: Span
 
 
-def choose_unit(structure: Structure, report: Reporter) -> str | None:
-    """The coarsest unit holding every configuration time exactly (E126 if none down to ns)."""
+def used_period(c: Component, written: Collection[str] = ()) -> Timing | None:
+    """The configuration time that gives ``c`` its period, if one does (else the model file)."""
+    if c.period is not None:
+        return c.period
+    return None if c.name in written else c.fmu_period
+
+
+def choose_unit(
+    structure: Structure, report: Reporter, written: Collection[str] = ()
+) -> str | None:
+    """The coarsest unit holding every time used exactly (E126 if none down to ns).
+
+    ``written``: the components whose period the model file gives.
+    """
     times: list[tuple[Fraction, Span]] = []
     for c in structure.components:
-        for t in (c.period, c.fmu_period, c.offset):
+        for t in (used_period(c, written), c.offset):
             if t is not None:
                 times.append((t.seconds, t.span))
     unit = coarsest_unit(t for t, _ in times)
@@ -57,13 +78,35 @@ def timings(
     unit: str,
     written: Mapping[str, tuple[int, Span]],
     report: Reporter,
+    notes: list[Diagnostic] | None = None,
 ) -> dict[str, Timed]:
-    """Each component's period and offset in ``unit``; ``written``: periods from the model file."""
+    """Each component's period and offset in ``unit``; ``written``: periods from the model file.
+
+    ``notes`` receives N501 for an SSP component whose period is its FMU's
+    ``DefaultExperiment`` step, which no SSP master reads.
+    """
     result: dict[str, Timed] = {}
+    from_fmu: list[Component] = []
     for c in structure.components:
         timed = _timed(c, unit, written.get(c.name), report)
         if timed is not None:
             result[c.name] = timed
+            if timed.origin == _DEFAULT_EXPERIMENT and structure.format == "ssp":
+                from_fmu.append(c)
+    if from_fmu and notes is not None:
+        first = from_fmu[0]
+        notes.append(
+            Diagnostic(
+                "N501",
+                f"{len(from_fmu)} component(s) (`{first.name}` first) have no step size in the"
+                " configuration: their period is their FMU's `DefaultExperiment stepSize`,"
+                " which libcosim, Ecos and OMSimulator do not read",
+                Severity.NOTE,
+                Label(first.fmu_period.span if first.fmu_period else first.span, "period"),
+                help="give the step the master runs: `sla import --step-size 10ms`, or"
+                " `periods:` beside `structure:`",
+            )
+        )
     return result
 
 
@@ -95,8 +138,9 @@ def _timed(
                 f"component `{c.name}` has no period",
                 c.span,
                 "no step size",
-                help="give it a `stepSize` in the configuration, a period in the model file"
-                f" (`periods: {{{c.name}: 10}}`), or a `DefaultExperiment stepSize` in its FMU",
+                help="the configuration gives it no step size and its FMU none: give one with"
+                " `sla import --step-size 10ms`, or with `periods:"
+                f" {{{_key(c.name)}: 10}}` beside `structure:` in the model file",
             )
             return None
         ticks = _ticks(source.seconds, unit, source.span, f"period of `{c.name}`", report)
@@ -110,8 +154,22 @@ def _timed(
     return Timed(period, offset, origin, span)
 
 
+def _key(name: str) -> str:
+    """A component name as a YAML key of a flow mapping (quoted where YAML needs it)."""
+    return name if re.fullmatch(r"\w[\w.-]*(?: [\w.-]+)*", name) else json.dumps(name)
+
+
 def _ticks(seconds: Fraction, unit: str, span: Span, what: str, report: Reporter) -> int | None:
     ticks = to_ticks(seconds, unit)
+    if ticks is not None and ticks > MAX_TICKS:
+        report.error(
+            "E126",
+            f"{what}, {show(seconds)}, is more than 2**63 - 1 `{unit}` (64-bit logical time)",
+            span,
+            "too large",
+            help="check the value; sla_sea counts time in 64-bit integer ticks",
+        )
+        return None
     if ticks is None or ticks <= 0:
         finer = coarsest_unit([seconds])
         report.error(

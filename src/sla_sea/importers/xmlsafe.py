@@ -4,7 +4,7 @@ Configuration files come from outside the gate, so the parser refuses every
 XML feature that can reach beyond the document or blow up its size: a DOCTYPE
 (and with it every DTD, entity declaration and external entity) is refused
 outright, the text is bounded by ``LoadLimits.max_bytes`` before parsing, and
-the element count and depth by ``max_nodes`` and ``max_depth``. Every element
+the element count and depth by ``max_elements`` and ``max_depth``. Every element
 keeps the 1-based line and column of its start tag, so that the importers'
 diagnostics read ``file:line:column`` like the YAML loader's.
 """
@@ -35,25 +35,31 @@ class Element:
     text: str = ""
     #: Warnings about the document as a whole (set on the root only).
     notes: tuple[Diagnostic, ...] = ()
-    #: Children by tag, for ``find``.
-    _index: dict[str, list[Element]] = field(
-        init=False, repr=False, compare=False, default_factory=dict
+    #: Children by tag, for ``find``: built on the first lookup, since most elements
+    #: (leaves, the thousands of variables of a model description) are never searched.
+    _index: dict[str, list[Element]] | None = field(
+        init=False, repr=False, compare=False, default=None
     )
 
-    def __post_init__(self) -> None:
-        for child in self.children:
-            self._index.setdefault(child.tag, []).append(child)
+    def _by_tag(self) -> dict[str, list[Element]]:
+        index = self._index
+        if index is None:
+            index = {}
+            for child in self.children:
+                index.setdefault(child.tag, []).append(child)
+            object.__setattr__(self, "_index", index)
+        return index
 
     def get(self, name: str, default: str | None = None) -> str | None:
         return self.attrs.get(name, default)
 
     def find(self, tag: str) -> Element | None:
         """The first child called ``tag`` (any namespace), if any."""
-        found = self._index.get(tag)
+        found = self._by_tag().get(tag)
         return found[0] if found else None
 
     def findall(self, tag: str) -> list[Element]:
-        return list(self._index.get(tag, ()))
+        return list(self._by_tag().get(tag, ()))
 
 
 class _RefusedError(Exception):
@@ -100,6 +106,8 @@ class _Tree:
         p.StartElementHandler = self.start
         p.EndElementHandler = self.end
         p.CharacterDataHandler = self.chars
+        # One text callback per run of characters, not one per line.
+        p.buffer_text = True
 
     def here(self) -> Span:
         line, col = self.parser.CurrentLineNumber, self.parser.CurrentColumnNumber + 1
@@ -107,15 +115,16 @@ class _Tree:
 
     def tag_span(self) -> Span:
         """The start tag being parsed, `<` to `>` when it fits on its line."""
-        span = self.here()
-        start = self.parser.CurrentByteIndex
+        p = self.parser
+        line, col = p.CurrentLineNumber, p.CurrentColumnNumber + 1
+        start = p.CurrentByteIndex
         end = self.data.find(b">", start)
-        tag = self.data[start : end + 1]
-        if start >= 0 and end > start and b"\n" not in tag:
+        if start >= 0 and end > start and self.data.find(b"\n", start, end) < 0:
+            tag = self.data[start : end + 1]
             # Columns count characters (as expat's do), not bytes.
-            width = len(tag.decode("utf-8", "replace"))
-            return Span(self.file, span.line, span.column, span.line, span.column + width)
-        return span
+            width = len(tag) if tag.isascii() else len(tag.decode("utf-8", "replace"))
+            return Span(self.file, line, col, line, col + width)
+        return Span(self.file, line, col, line, col + 1)
 
     def refuse(self, *_: object) -> int:
         raise _RefusedError(
@@ -132,11 +141,12 @@ class _Tree:
 
     def start(self, name: str, attrs: dict[str, str]) -> None:
         self.count += 1
-        if self.count > self.limits.max_nodes:
+        if self.count > self.limits.max_elements:
             raise _RefusedError(
                 "E108",
-                f"the document has more than {self.limits.max_nodes} elements",
-                "raise the limit (`LoadLimits.max_nodes`, `--max-nodes`)",
+                f"the document has more than {self.limits.max_elements} elements",
+                "raise the limit (`--max-elements N` on the command line,"
+                " `LoadLimits.max_elements` in Python)",
             )
         if len(self.stack) >= self.limits.max_depth:
             raise _RefusedError(
@@ -145,8 +155,9 @@ class _Tree:
                 "raise the limit (`LoadLimits.max_depth`, `--max-depth`)",
             )
         uri, local = self.split(name)
-        plain = {self.split(k)[1]: v for k, v in attrs.items()}
-        self.stack.append(_Open(local, uri, plain, self.tag_span()))
+        if any(" " in k or ":" in k for k in attrs):
+            attrs = {self.split(k)[1]: v for k, v in attrs.items()}
+        self.stack.append(_Open(local, uri, attrs, self.tag_span()))
 
     def end(self, _name: str) -> None:
         node = self.stack.pop()

@@ -28,6 +28,12 @@ class LoadLimits:
     max_nodes: int = 2_000_000
     #: Deepest nesting of lists and mappings.
     max_depth: int = 100
+    #: Most elements in one XML document (a configuration, an FMU's model description),
+    #: counted while parsing, so that a hostile file stops there: a million `<Simulator>`
+    #: elements (42 MB, under `max_bytes`) would otherwise cost a minute and 1.6 GB. The
+    #: public SSP and OSP-IS files have at most a few thousand, the largest public model
+    #: description 12,000.
+    max_elements: int = 200_000
 
 
 def read_bounded(stream: BinaryIO, max_bytes: int) -> bytes | None:

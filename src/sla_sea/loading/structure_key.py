@@ -13,9 +13,10 @@ input, another period) is an error located in both files.
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from sla_sea.diagnostics import Label, LoadError
+from sla_sea.diagnostics import Diagnostic, Label, LoadError
 from sla_sea.importers import Structure, read_fmus, read_structure
 from sla_sea.importers.to_sla import choose_unit, dataflows, models, timings
 from sla_sea.loading.endpoints import ModelInfo
@@ -67,16 +68,21 @@ def read_key(
         loader.sources.update(exc.sources)
         return None
     loader.sources.update(structure.sources)
-    if loader.unit is None:
-        loader.unit = choose_unit(structure, loader.report)
-        if loader.unit is None:
-            return None
     written = _written_periods(loader, structure, models_node)
     if periods_node is not None:
         _periods_key(loader, structure, periods_node, written)
-    timed = timings(structure, loader.unit, written, loader.report)
+    if loader.unit is None:
+        # Only the times used choose the unit: a period the model file writes
+        # replaces the FMU's, whose step then need not be representable.
+        loader.unit = choose_unit(structure, loader.report, written)
+        if loader.unit is None:
+            return None
+    notes: list[Diagnostic] = []
+    timed = timings(structure, loader.unit, written, loader.report, notes)
     if len(timed) != len(structure.components):
         return None
+    if notes:
+        structure = replace(structure, warnings=(*structure.warnings, *notes))
     imported = Imported(structure)
     for m in models(structure, timed):
         imported.models[m.name] = m

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Mapping, Sequence
 
 from sla_sea.analysis.report import Report
@@ -43,11 +44,22 @@ class Style:
 PLAIN = Style(color=False)
 
 
+@functools.lru_cache(maxsize=8)
+def _lines(text: str) -> list[str]:
+    """A source's lines, split once for all its diagnostics (a file can have thousands)."""
+    return text.splitlines()
+
+
+#: Longest source line shown whole; a longer one (a 100,000-digit number) is cut around
+#: the column.
+_MAX_SHOWN = 160
+
+
 def _snippet(label: Label, sources: Mapping[str, str], style: Style, width: int) -> list[str]:
     text = sources.get(label.span.file)
     if text is None:
         return []
-    lines = text.splitlines()
+    lines = _lines(text)
     n = label.span.line
     if not 1 <= n <= len(lines):
         return []
@@ -58,6 +70,13 @@ def _snippet(label: Label, sources: Mapping[str, str], style: Style, width: int)
     else:
         length = max(len(src) - col + 1, 1)
     length = max(1, min(length, max(len(src) - col + 1, 1)))
+    if len(src) > _MAX_SHOWN:
+        start = max(col - 1 - 40, 0)
+        shown = src[start : start + _MAX_SHOWN]
+        src = ("..." if start else "") + shown + "..."
+        col = col - start + (3 if start else 0)
+        length = min(length, len(shown) - (col - 1 - (3 if start else 0)))
+        length = max(length, 1)
     gutter = " " * width
     return [
         f"{gutter} {style.blue('|')}",
