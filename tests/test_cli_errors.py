@@ -34,6 +34,7 @@ ARGS = {
     "simulate": [*RR, "--models", str(ROOT / "examples/rrosace/models.py")],
     "plot": [*FIG9, "-o", "x.svg"],
     "import": [str(ROOT / "examples/rrosace-osp/OspSystemStructure.xml"), "-o", "x.yaml"],
+    "example": ["rrosace", "x"],
 }
 
 

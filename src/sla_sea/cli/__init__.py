@@ -25,6 +25,7 @@ COMMANDS: dict[str, str] = {
     "simulate": "sla_sea.cli.simulate",
     "plot": "sla_sea.cli.plot",
     "import": "sla_sea.cli.import_",
+    "example": "sla_sea.cli.example",
 }
 
 COMMAND_HELP: dict[str, str] = {
@@ -33,6 +34,7 @@ COMMAND_HELP: dict[str, str] = {
     "simulate": "run the model implementations under an SEA",
     "plot": "draw the predicted execution timeline",
     "import": "write model.yaml (and mapping.yaml) from an SSP, OSP-IS or FMU configuration",
+    "example": "write a bundled example (R-ROSACE, Fig. 9, ...) into a folder",
 }
 
 
