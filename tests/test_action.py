@@ -4,8 +4,8 @@
 (expressions substituted, inputs through ``env``, ``GITHUB_OUTPUT`` and
 ``GITHUB_PATH``); the ``uses:`` steps (setup-python, upload-artifact) are not
 run, but their inputs are asserted. The default run uses the ``sla-check`` of
-this environment (``install: none``); the ``deep`` case installs the action's
-own copy into a fresh venv, as on GitHub.
+this environment (``install: none``); among the ``deep`` cases (run by CI), one
+installs the action's own copy into a fresh venv, as on GitHub.
 """
 
 from __future__ import annotations
@@ -132,6 +132,7 @@ def test_a_report_that_cannot_be_written_fails_the_job(
     assert result.step("Verdict").code == 2
 
 
+@pytest.mark.deep
 def test_extra_arguments_and_working_directory(workspace: Path, shim: dict[str, str]) -> None:
     """`args` reach both runs (a limit refuses the analyses: exit 2); names are from the folder."""
     result = _run(
@@ -149,6 +150,7 @@ def test_extra_arguments_and_working_directory(workspace: Path, shim: dict[str, 
     assert "E304" in report.read_text(encoding="utf-8")
 
 
+@pytest.mark.deep
 def test_bad_input_is_exit_2(workspace: Path, shim: dict[str, str]) -> None:
     """A mapping that does not exist: exit 2, and the page still shows the input error."""
     result = _run(workspace, shim, model=f"{FIG9}/model.yaml", mappings=f"{FIG9}/nope.yaml")
