@@ -2,9 +2,9 @@
 
 Each picture is what ``sla plot`` draws for the command listed with it. The
 script writes the PNGs into ``docs/img/`` and, beside them, ``figures.json``:
-for each picture, its command, the SHA-256 of the PNG and the text it draws
-(title, legend, lane and time labels). ``tests/test_figures.py`` fails when a
-committed picture no longer matches what this script makes: the drawn text
+for each picture, its command, the SHA-256 of the PNG, its size and the text
+it draws (title, legends, lane and time labels, box names).
+``tests/test_figures.py`` fails when a committed picture no longer matches what this script makes: the drawn text
 differs from the manifest, or the PNG is not the one the manifest was written
 with. ``--check`` does the same comparison without writing anything.
 
@@ -96,15 +96,20 @@ def draw(fig_spec: Figure) -> Any:
 
 
 def drawn_text(fig: Any) -> dict[str, Any]:
-    """The text a figure draws: what a reader sees, independent of the renderer."""
-    ax = fig.axes[0]
+    """The text a figure draws, and its size: what a reader sees, independent of the renderer.
+
+    Lanes and time labels are listed per panel; the legend lines are each panel's,
+    then the shared legend's.
+    """
+    legends = [ax.get_legend() for ax in fig.axes] + list(fig.legends)
     return {
-        "title": ax.get_title(loc="left"),
-        "legend": [t.get_text() for t in fig.legends[0].get_texts()],
-        "lanes": [t.get_text() for t in ax.get_yticklabels()],
-        "time": [t.get_text() for t in ax.get_xticklabels()],
-        "xlabel": ax.get_xlabel(),
-        "boxes": sorted(t.get_text() for t in ax.texts),
+        "title": next(t.get_text() for t in fig.texts if t.get_gid() == "title"),
+        "size_px": [round(fig.get_figwidth() * fig.dpi), round(fig.get_figheight() * fig.dpi)],
+        "legend": [t.get_text() for lg in legends if lg is not None for t in lg.get_texts()],
+        "lanes": [[t.get_text() for t in ax.get_yticklabels()] for ax in fig.axes],
+        "time": [[t.get_text() for t in ax.get_xticklabels()] for ax in fig.axes],
+        "xlabel": fig.axes[-1].get_xlabel(),
+        "boxes": sorted(t.get_text() for ax in fig.axes for t in ax.texts),
     }
 
 

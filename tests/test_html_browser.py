@@ -125,6 +125,25 @@ class TestInChromium:
         assert not visible(page, ".controls") and not visible(page, "nav")
         page.close()
 
+    def test_timelines_fill_the_column_without_scrolling(
+        self, browser: Browser, pages: dict[str, Path]
+    ) -> None:
+        """Every timeline takes its box's whole width (not 60 % of it), at 1400 px as at
+        a narrower 900 px window, and never needs a horizontal scroll bar."""
+        fit = (
+            "Array.from(document.querySelectorAll('.tl-wrap'), w => {"
+            " const s = getComputedStyle(w);"
+            " const inner = w.clientWidth - parseFloat(s.paddingLeft) - parseFloat(s.paddingRight);"
+            " return [w.querySelector('svg').getBoundingClientRect().width / inner,"
+            " w.scrollWidth - w.clientWidth]; })"
+        )
+        for width in (1400, 900):
+            page = browser.open(pages["rrosace"].as_uri(), width=width)
+            ratios = page.evaluate(fit)
+            assert len(ratios) == 25
+            assert all(0.99 <= r <= 1.01 and scroll <= 0 for r, scroll in ratios), ratios
+            page.close()
+
     def test_hostile_names_stay_text(self, browser: Browser, pages: dict[str, Path]) -> None:
         page = browser.open(pages["hostile"].as_uri())
         assert browser.errors(page) == []

@@ -18,8 +18,9 @@ from typing import Any
 import pytest
 
 from sla_sea import cli
+from sla_sea.analysis.chains import JobChain
 from sla_sea.analysis.checker import check
-from sla_sea.loader import load_sea, load_sla
+from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
 from sla_sea.model import (
     CoincidenceConstraint,
     Dataflow,
@@ -32,11 +33,14 @@ from sla_sea.model import (
 )
 from sla_sea.model import Path as FlowPath
 from sla_sea.outcome import Outcome
+from sla_sea.pictures.fonts import text_px
+from sla_sea.pictures.highlights import VIOLATION, Entry, Highlight, violation_highlight
 from sla_sea.pictures.timeline import Timeline
 from sla_sea.render import html as html_render
+from sla_sea.render.chains import job_chain
 from sla_sea.render.html_diag import snippet
 from sla_sea.render.html_sections import chain
-from sla_sea.render.svg_timeline import VIOLATION, Arrows, arrows_of, timeline_svg
+from sla_sea.render.svg_timeline import WIDTH_PX, timeline_svg
 from sla_sea.semantics.chain import Instance
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -188,6 +192,38 @@ class TestContract:
         assert out.count("<tr>") == 1 + 5 and "max reduced reaction time" in out
         assert chain({"name": "x"}, "ms") == ""
 
+    def test_witness_job_chains_read_as_in_the_text_report(
+        self, capsys: pytest.CaptureFixture[str], tmp_path: Path
+    ) -> None:
+        """``B -> C`` under partition 2 (B one timestep late): the max data age 30 is
+        the chain B@0 -> C@10 from B@0's read at 0 to C@10's output overwritten at 30.
+        The page writes it as the text report does, not as JSON."""
+        model = tmp_path / "late.yaml"
+        model.write_text(
+            "sla: late\ntime_unit: ms\nmodels:\n  A: {period: 10, outputs: [t]}\n"
+            "  B: {period: 10, outputs: [t]}\n  C: {period: 10, inputs: [a, b]}\n"
+            "dataflows: [A.t -> C.a, B.t -> C.b]\n"
+            "constraints:\n  - {name: b-fresh, latency: B -> C, max: 5}\n",
+            encoding="utf-8",
+        )
+        code, text = page(capsys, tmp_path, str(model), P2)
+        assert code == 1
+        table = text[text.index("<h3>Chain figures") :]
+        table = table[: table.index("</table>")]
+        assert "<td>max data age</td><td class='n'>30</td><td>B@0 -&gt; C@10 [0, 30]</td>" in table
+        assert "<td>B@10 -&gt; C@20 [0, 30]</td>" in table  # max reaction time
+        assert "direction" not in table and "{" not in table
+        cli.check_main([str(model), P2])
+        assert "max data age 30: B@0 -> C@10 [0, 30]" in capsys.readouterr().out
+
+    def test_job_chain_json_round_trip(self) -> None:
+        chain_ = JobChain("backward", (Instance("B", 0), Instance("C", 10)), 0, 30)
+        assert JobChain.from_dict(chain_.to_dict()) == chain_
+        assert job_chain(chain_) == "B@0 -> C@10 [0, 30]"
+        for bad in ({}, {"direction": "sideways", "jobs": [], "start": 0, "end": 1}, [1]):
+            with pytest.raises(ValueError, match="not a job chain"):
+                JobChain.from_dict(bad)  # type: ignore[arg-type]
+
     def test_fields_added_to_the_json_appear(
         self, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
     ) -> None:
@@ -261,19 +297,84 @@ class TestEscaping:
         assert "More figures" not in text  # a latency violation's keys too
 
 
+def arrows_of(c: dict[str, Any]) -> tuple[list[Highlight], list[Instance]]:
+    got = violation_highlight(c)
+    return ([got[0]], [got[1]]) if got else ([], [])
+
+
 class TestTimelineSvg:
     def test_large_windows_draw_only_the_traced_instances(self) -> None:
         """Above ``max_boxes``, the picture keeps exactly the instances on the traces."""
         sla = load_sla(FIG9)
         tl = Timeline(sla, load_sea(P2, sla))
         edges = ((Instance("B", 0), Instance("C", 10)), (Instance("A", 10), Instance("C", 10)))
-        pic = timeline_svg(tl, [Arrows("x", "#000", edges)], [Instance("C", 10)], max_boxes=3)
+        pic = timeline_svg(tl, [Highlight("x", "#000", edges)], [Instance("C", 10)], max_boxes=3)
         assert pic is not None
         assert sorted(t.split(" ")[0] for t in job_titles(pic.svg)) == ["A@10", "B@0", "C@10"]
         assert (pic.shown, pic.hidden) == (3, 3)
-        full = timeline_svg(tl, [Arrows("x", "#000", edges)], [Instance("C", 10)])
+        full = timeline_svg(tl, [Highlight("x", "#000", edges)], [Instance("C", 10)])
         assert full is not None and (full.shown, full.hidden) == (6, 0)
         assert full.svg.count('<path class="read"') == 2
+
+
+class TestBusyTimeline:
+    """R-ROSACE, fcc-reverse-order, `fcc1-mon-h-coincident`: lp1 runs 11 models in 5 ms."""
+
+    def test_fills_the_column_names_across_legend_in_a_table(
+        self, capsys: pytest.CaptureFixture[str], tmp_path: Path
+    ) -> None:
+        """The SVG is laid out for the report's column (1190 px) and scales with it; the
+        traced h_filter boxes are named across, the other lp1 boxes are not (too narrow),
+        and the legend is a table: the header, one row per arrow style, the lane order."""
+        _, text = page(
+            capsys, tmp_path, RROSACE, "examples/rrosace/mappings/fcc-reverse-order.yaml"
+        )
+        section = text[text.index('id="m0-c0"') : text.index('id="m0-c1"')]
+        svg = section[section.index("<svg") : section.index("</svg>")]
+        assert f'width="{WIDTH_PX:.0f}"' in svg and "rotate(" not in svg
+        names = re.findall(r"<title>(\S+) on [^<]*</title><rect[^>]*/><text[^>]*>([^<]+)<", svg)
+        lp1 = sorted(
+            i
+            for i, _ in names
+            if i.split("@")[0] not in {"fcc1_mon", "fcc1_com", "fcc2_mon", "fcc2_com"}
+        )
+        assert lp1 == ["h_filter@0", "h_filter@20"]
+        widths = box_x(svg)
+        for inst, name in names:
+            assert widths[inst][1] >= text_px(name), inst
+        legend = section[section.index('<table class="legend">') :]
+        legend = legend[: legend.index("</table>")]
+        rows = re.findall(r"<tr>(.*?)</tr>", legend)
+        assert rows[0].startswith('<th colspan="2">fcc1-mon-h-coincident: fcc1_mon@40 combines')
+        assert 'class="sw"' in rows[1] and "oldest data: h_filter@0 (age 40)" in rows[1]
+        assert 'class="sw dash"' in rows[2] and "newest data: h_filter@20 (age 20)" in rows[2]
+        assert "order on lp1 (each step runs the models due): elevator, engine," in rows[-1]
+
+    def test_a_long_trace_is_drawn_on_a_compressed_axis(self) -> None:
+        """A (lp1, timestep 1, beside 30 models of period 1) -> B (lp2, timestep 500),
+        B@500 reading A@0: beyond 120 instances only A@0 and B@500 are drawn, and a
+        linear axis would give A's box 1 ms of 501, 2 px: compressed, both are named."""
+        fast = [f"F{k}" for k in range(30)]
+        models = "".join(f"  {n}: {{period: 1}}\n" for n in fast)
+        sla = load_sla_text(
+            "sla: s\ntime_unit: ms\nmodels:\n  A: {period: 500, outputs: [t]}\n"
+            f"  B: {{period: 500, inputs: [a]}}\n{models}dataflows: [A.t -> B.a]\n"
+            "constraints:\n  - {name: fresh, latency: A -> B, max: 0}\n",
+            "m.yaml",
+        )
+        order = ", ".join(["A", *fast])
+        sea = load_sea_text(
+            f"sea: p\nprocessors:\n  lp1: {{order: [{order}], timestep: 1}}\n"
+            "  lp2: {order: [B], timestep: 500}\n",
+            sla,
+            "p.yaml",
+        )
+        arrows, focus = arrows_of(check(sla, sea).to_dict()["constraints"][0])
+        pic = timeline_svg(Timeline(sla, sea), arrows, focus)
+        assert pic is not None and (pic.shown, pic.hidden) == (2, 15032)
+        assert "compressed: one column per step instant" in pic.svg and ">//<" in pic.svg
+        names = re.findall(r"<title>(\S+) on [^<]*</title><rect[^>]*/><text[^>]*>([^<]+)<", pic.svg)
+        assert sorted(names) == [("A@0", "A"), ("B@500", "B")]
 
 
 class TestLinearAxis:
@@ -281,8 +382,9 @@ class TestLinearAxis:
 
     Fig. 9, partition 2: ``lp1`` runs A then C in each step of 10, so each of
     its boxes spans 5: A@0 at t=0, C@0 at t=5, A@10 at t=10, C@10 at t=15;
-    B runs alone on ``lp2``: B@0 at t=0, B@10 at t=10 (a box of 5 too: one
-    width for every box of the picture). Ticks 0, 10, 20 are equally spaced.
+    B runs alone on ``lp2``: B@0 at t=0, B@10 at t=10, each box filling its
+    step of 10 (a lane's boxes share the width of its busiest step's).
+    Ticks 0, 10, 20 are equally spaced.
     """
 
     def picture(self) -> str:
@@ -304,7 +406,8 @@ class TestLinearAxis:
         assert 0 <= pad < unit  # a box starts at its instant, inset by its border
         for name, t in at.items():
             assert x[name][0] == pytest.approx(ticks["0"] + t * unit + pad, abs=0.2), name
-            assert x[name][1] == pytest.approx(5 * unit - 2 * pad, abs=0.2), name
+            wide = 10 if name.startswith("B") else 5
+            assert x[name][1] == pytest.approx(wide * unit - 2 * pad, abs=0.2), name
 
     def test_coincidence_oldest_solid_newest_dashed_one_colour(self) -> None:
         """C@10 reads B@0 (oldest: solid) and A@10 (newest: dashed), in one legend entry."""
@@ -321,8 +424,9 @@ class TestLinearAxis:
 
         B (offset 5) on ``lp2`` (phase 5) sends to C on ``lp1`` one timestep
         late: C@20 reads B@5, latency 15 > max 5: that chain is drawn red,
-        labelled with the latency and the bound. Window [5, 30): C@20 is the
-        last box, ending at 25 on lp1, lp1's step at 20 ending at 30.
+        labelled with the latency and the bound. The traces span [5, 25); C@20,
+        after A@20, ends at 30, so the window reaches 30, where lp2's box B@25
+        (a whole step of 10) is cut like its step: the axis is [5, 30).
         """
         model = tmp_path / "m.yaml"
         model.write_text(
@@ -343,8 +447,12 @@ class TestLinearAxis:
         c = check(sla, sea).to_dict()["constraints"][0]
         arrows, focus = arrows_of(c)
         assert focus == [Instance("C", 20)]
-        assert [(a.color, a.label) for a in arrows] == [
-            (VIOLATION, "age: B -> C, worst chain B@5 -> C@20: latency 15 > max 5")
+        assert [(a.color, a.label, a.entries) for a in arrows] == [
+            (
+                VIOLATION,
+                "age: latency 15 > max 5",
+                (Entry("solid", "worst chain B@5 -> C@20, along B -> C"),),
+            )
         ]
         pic = timeline_svg(Timeline(sla, sea), arrows, focus)
         assert pic is not None

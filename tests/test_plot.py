@@ -49,7 +49,17 @@ def reverse_report() -> sla_sea.Report:
 
 
 def _arrows(fig: object) -> list[FancyArrowPatch]:
-    return [p for p in fig.axes[0].patches if isinstance(p, FancyArrowPatch)]  # type: ignore[attr-defined]
+    return [p for ax in fig.axes for p in ax.patches if isinstance(p, FancyArrowPatch)]  # type: ignore[attr-defined]
+
+
+def legend_texts(fig: object) -> list[str]:
+    """Every legend line of the picture: each panel's, then the shared one."""
+    legends = [ax.get_legend() for ax in fig.axes] + list(fig.legends)  # type: ignore[attr-defined]
+    return [t.get_text() for lg in legends if lg is not None for t in lg.get_texts()]
+
+
+def title_of(fig: object) -> str:
+    return next(t.get_text() for t in fig.texts if t.get_gid() == "title")  # type: ignore[attr-defined]
 
 
 class TestFig9Picture:
@@ -58,11 +68,11 @@ class TestFig9Picture:
         fig = sla_sea.plot_timeline(timeline_of(fig9_report))
         boxes = [p for p in fig.axes[0].patches if isinstance(p, FancyBboxPatch)]
         assert (len(boxes), len(_arrows(fig))) == (6, 2)
-        texts = {t.get_text() for t in fig.legends[0].get_texts()}
-        assert (
-            "c-coincident: C@10 reads B@0 via B -> C (age 10, solid); "
-            "A@10 via A -> C (age 0, dashed): spread 10 > 0"
-        ) in texts
+        assert legend_texts(fig)[:3] == [
+            "c-coincident: C@10 combines data whose origins spread 10 > tolerance 0",
+            "oldest data: B@0 (age 10) via B -> C",
+            "newest data: A@10 (age 0) via A -> C",
+        ]
 
     def test_path_draws_every_read_in_the_window(self, fig9_report: sla_sea.Report) -> None:
         """The path `A -> C` over [0, 30) gives one arrow per C instance (C@0, C@10, C@20)."""
@@ -85,15 +95,15 @@ class TestFig9Picture:
 
 class TestRrosacePicture:
     def test_every_violated_constraint_is_drawn(self, reverse_report: sla_sea.Report) -> None:
-        """By default the 10 violated coincidences (5 sensors x 2 MONs) are drawn, in SLA order."""
-        assert default_constraints(reverse_report) == [
-            f"fcc{k}-mon-{s}-coincident" for k in (1, 2) for s in ("h", "vz", "va", "q", "az")
-        ]
+        """By default the 10 violated coincidences (5 sensors x 2 MONs) are drawn, in SLA
+        order, one panel each, headed by the constraint's name."""
+        names = [f"fcc{k}-mon-{s}-coincident" for k in (1, 2) for s in ("h", "vz", "va", "q", "az")]
+        assert default_constraints(reverse_report) == names
         fig = sla_sea.plot_timeline(timeline_of(reverse_report))
-        texts = [t.get_text() for t in fig.legends[0].get_texts()]
-        assert len(texts) == 10 + 2  # one entry per constraint, the step and the violation
-        title = fig.axes[0].get_title(loc="left")
-        assert title.startswith("r-rosace on fcc-reverse-order: 10 of 16")
+        assert len(fig.axes) == 10
+        heads = [ax.get_legend().get_texts()[0].get_text().split(":")[0] for ax in fig.axes]
+        assert heads == names
+        assert title_of(fig).startswith("r-rosace on fcc-reverse-order: 10 of 16")
 
     def test_mon_reads_previous_com_and_current_sensor(
         self, reverse_report: sla_sea.Report
@@ -194,8 +204,8 @@ class TestWhatIsWrong:
         sla = sla_sea.load_sla_text(LATE_B, "model.yaml")
         sea = sla_sea.load_sea(FIG9 / "partition-2.yaml", sla)
         fig = sla_sea.plot_timeline(timeline_of(sla_sea.check(sla, sea)))
-        texts = [t.get_text() for t in fig.legends[0].get_texts()]
-        assert texts[0] == "b-fresh: B -> C, worst chain B@0 -> C@10: latency 10 > max 5"
+        texts = legend_texts(fig)
+        assert texts[:2] == ["b-fresh: latency 10 > max 5", "worst chain B@0 -> C@10, along B -> C"]
         (arrow,) = _arrows(fig)
         assert arrow.get_edgecolor()[:3] == pytest.approx((0xC0 / 255, 0, 0))
         assert "first violating instance" in texts
@@ -205,7 +215,7 @@ class TestWhatIsWrong:
         sla = sla_sea.load_sla(FIG9 / "model.yaml")
         report = sla_sea.check(sla, sla_sea.load_sea(FIG9 / "partition-1.yaml", sla))
         fig = sla_sea.plot_timeline(timeline_of(report))
-        assert fig.axes[0].get_title(loc="left") == (
+        assert title_of(fig) == (
             "fig9 on fig9-partition-1: all 2 constraints hold; predicted execution [0, 10) ms"
         )
         assert _arrows(fig) == []
@@ -215,8 +225,8 @@ class TestTimeAxis:
     def test_linear_by_default(self, reverse_report: sla_sea.Report) -> None:
         """Ticks sit at their own time, and each step starts at its logical time.
 
-        lp1 (ts 5) runs 11 models at 0 and 4 at 5; lp2 (ts 20) 4 at 0, 20, 40.
-        Boxes are one width, ts / most models in a step = 5 / 11, from the step start.
+        lp2 (ts 20) runs its 4 models at 0, 20, 40: a lane's boxes share one width,
+        its timestep over its busiest step's jobs, 20 / 4 = 5, from the step's start.
         """
         fig = sla_sea.plot_timeline(timeline_of(reverse_report))
         ax = fig.axes[0]
@@ -228,10 +238,12 @@ class TestTimeAxis:
         )
         assert boxes[0] == pytest.approx(0, abs=0.05)
         assert boxes[4] == pytest.approx(20, abs=0.05)  # fcc1_mon@20, after 4 boxes at 0
-        assert boxes[5] - boxes[4] == pytest.approx(5 / 11)
+        assert boxes[5] - boxes[4] == pytest.approx(5)
 
-    def test_long_window_is_capped_and_names_thinned(self, tmp_path: FsPath) -> None:
-        """[0, 100) needs 100 / (5/11) = 220 boxes of 16 px: over 2000 px, so capped."""
+    def test_long_window_is_capped_and_names_kept_where_they_fit(self) -> None:
+        """[0, 100) (and one box more, 5) on 1824 px of axis: 17.4 px a ms. lp1's boxes,
+        5/11 ms, get 7.9 px: no name fits, and widening the 10 traced h_filter boxes
+        would need 20 px a ms; lp2's, 5 ms, get 87 px: every name fits, across."""
         sla = sla_sea.load_sla(RROSACE / "model.yaml")
         sea = sla_sea.load_sea(RROSACE / "mappings" / "fcc-reverse-order.yaml", sla)
         path = sla_sea.loader.parse_path("h_filter -> fcc1_mon", sla, Span.point("--path"))
@@ -239,9 +251,11 @@ class TestTimeAxis:
         fig = plot_timeline(timeline, start=0, stop=100, paths=[path])
         assert round(fig.get_figwidth() * fig.dpi) <= 2000
         names = [t for t in fig.axes[0].texts if t.get_text() not in ("//",)]
-        # Only the 5 h_filter and 5 fcc1_mon instances with an arrow are named.
-        assert sorted({t.get_text() for t in names}) == ["fcc1_mon", "h_filter"]
-        assert all(t.get_fontsize() >= 5 for t in names)
+        assert sorted({t.get_text() for t in names}) == [
+            "fcc1_com", "fcc1_mon", "fcc2_com", "fcc2_mon"
+        ]  # fmt: skip
+        assert {(t.get_fontsize(), t.get_rotation()) for t in names} == {(8.0, 0.0)}
+        assert any(text.startswith("order on lp1") for text in legend_texts(fig))
         labels = [t.get_text() for t in fig.axes[0].get_xticklabels()]
         assert len(labels) <= 2000 / 48
 
@@ -255,15 +269,23 @@ class TestTimeAxis:
         assert "compressed" in ax.get_xlabel()
 
     def test_names_are_written_across_boxes_wide_enough(self) -> None:
-        """One model per processor: a box is a whole 10 ms step, room for `vz_filter`
-        written across; the shared lp1 of fcc-reverse-order (11 boxes in 5 ms) writes
-        the names upwards."""
+        """One model per processor: a box is a whole step, room for `vz_filter` written
+        across. The shared lp1 of fcc-reverse-order (11 boxes in 5 ms) has room for the
+        names of the traced instances only: those boxes widen, the others narrow."""
         sla = sla_sea.load_sla(RROSACE / "model.yaml")
         sea = sla_sea.load_sea(RROSACE / "mappings" / "distributed.yaml", sla)
         timeline = timeline_of(sla_sea.check(sla, sea))
         fig = plot_timeline(timeline, constraints=["fcc1-mon-vz-coincident"], involved_only=True)
         assert {t.get_rotation() for t in fig.axes[0].texts} == {0.0}
+        assert sorted({t.get_text() for t in fig.axes[0].texts}) == [
+            "fcc1_com", "fcc1_mon", "vz_filter"
+        ]  # fmt: skip
         sla2 = sla_sea.load_sla(RROSACE / "model.yaml")
         reverse = sla_sea.load_sea(RROSACE / "mappings" / "fcc-reverse-order.yaml", sla2)
-        fig = sla_sea.plot_timeline(timeline_of(sla_sea.check(sla2, reverse)))
-        assert {t.get_rotation() for t in fig.axes[0].texts} == {90.0}
+        fig = plot_timeline(
+            timeline_of(sla_sea.check(sla2, reverse)), constraints=["fcc1-mon-h-coincident"]
+        )
+        texts = fig.axes[0].texts
+        assert {t.get_rotation() for t in texts} == {0.0}
+        lp1 = sorted((t.get_position()[0], t.get_text()) for t in texts if t.get_position()[1] == 0)
+        assert [name for _, name in lp1] == ["h_filter", "h_filter"]  # h_filter@0 and @20

@@ -42,7 +42,7 @@ if TYPE_CHECKING:
         Sea,
         Sla,
     )
-    from sla_sea.pictures.plot import plot_timeline
+    from sla_sea.pictures.plot import PlotError, plot_timeline
     from sla_sea.pictures.timeline import Timeline, predict
     from sla_sea.render.html import report_html
 
@@ -80,6 +80,7 @@ _HOMES: dict[str, str] = {
     "simulate": "sla_sea.engines.inprocess",
     "report_html": "sla_sea.render.html",
     "plot_timeline": "sla_sea.pictures.plot",
+    "PlotError": "sla_sea.pictures.plot",
 }
 
 __all__ = [
@@ -93,6 +94,7 @@ __all__ = [
     "LoadError",
     "Model",
     "Path",
+    "PlotError",
     "Processor",
     "Report",
     "Sea",

@@ -27,7 +27,7 @@ See ``docs/semantics.md`` (section 8) for the pictures and the identities.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -65,9 +65,6 @@ class JobChain:
     def length(self) -> int:
         return self.end - self.start
 
-    def __str__(self) -> str:
-        return f"{' -> '.join(str(j) for j in self.jobs)} [{self.start}, {self.end}]"
-
     def to_dict(self) -> dict[str, Any]:
         return {
             "direction": self.direction,
@@ -76,6 +73,24 @@ class JobChain:
             "length": self.length,
             "jobs": [{"model": j.model, "time": j.time} for j in self.jobs],
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> JobChain:
+        """The chain back from its JSON form (:meth:`to_dict`), for the JSON's readers.
+
+        Raises:
+            ValueError: ``d`` is not a job chain's JSON form.
+        """
+        msg = f"not a job chain: {d!r}"
+        try:
+            direction = d["direction"]
+            jobs = tuple(Instance(str(j["model"]), int(j["time"])) for j in d["jobs"])
+            start, end = int(d["start"]), int(d["end"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(msg) from exc
+        if direction not in ("backward", "forward") or not jobs:
+            raise ValueError(msg)
+        return cls(direction, jobs, start, end)
 
 
 @dataclass(frozen=True, slots=True)

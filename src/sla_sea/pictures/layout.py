@@ -1,16 +1,29 @@
-"""Where a timeline picture puts things: time axis, lanes, boxes, ticks.
+"""Where a timeline picture puts things: time axis, lanes, boxes, ticks, names.
 
-Pure arithmetic, no matplotlib. The default axis is linear: a step of a
-processor spans its timestep, and the instances it runs are boxes of one
-common width placed left to right from the step's start. With
-``compress=True`` every instant at which some processor steps gets a column
-as wide as its busiest step instead, which keeps boxes legible over long,
-mostly idle windows; the picture then marks every column boundary as an axis
-break, since equal widths no longer mean equal durations.
+Pure arithmetic, no matplotlib; ``sla plot`` and the HTML report's SVG both
+place their pictures here. The default axis is linear: a step of a processor
+spans its timestep and the instances it runs are boxes placed left to right
+from the step's start. Each lane's boxes share one width, its timestep over
+the most jobs one of its steps runs, so that a busy step fills its timestep
+and a lightly loaded processor gets wide boxes.
 
-The picture is at most :data:`MAX_WIDTH_PX` wide: when the boxes would be too
-narrow for their names, the names are shrunk, then kept only on the instances
-that a drawn arrow touches, and time ticks are thinned to stay apart.
+Names are written across their box, never upwards, and only where the box is
+wide enough for them. When a lane is too busy for every name, the instances
+the drawn arrows touch (the *emphasis*) get boxes as wide as their names, the
+other boxes of the lane narrow to make room (unnamed: the picture lists the
+lane's order beside it), if the picture stays within its width; else every
+box keeps its lane's width and names stay where they fit. The axis ends at the
+window's end, or as far past it as an emphasised box reaches (drawn whole);
+any other box is cut there, like its step.
+
+With ``compress=True`` every instant at which some processor steps gets a
+column as wide as its busiest step instead, which keeps boxes legible over
+long, mostly idle windows; the picture then marks every column boundary as an
+axis break, since equal widths no longer mean equal durations.
+
+:attr:`Layout.narrowest_px` is the width of the narrowest box: below
+:data:`MIN_BOX_PX` the boxes merge into bars and the picture is not drawn
+(:mod:`sla_sea.pictures.density` says so before any drawing).
 """
 
 from __future__ import annotations
@@ -19,23 +32,23 @@ from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from sla_sea.pictures.fonts import DPI, NAME_PT, name_px
 from sla_sea.semantics.chain import Instance
 from sla_sea.semantics.clock import gcd_of
 
 if TYPE_CHECKING:
     from sla_sea.pictures.timeline import Step
 
-#: Pixels per inch of the pictures, and the widest picture drawn.
-DPI = 110
+#: The widest picture drawn, in pixels (at :data:`~sla_sea.pictures.fonts.DPI`).
 MAX_WIDTH_PX = 2000
-#: Wanted width of one box (one model instance), and the fewest pixels between tick labels.
+#: Wanted width of one box when names cannot all be written, and the fewest pixels
+#: between tick labels.
 BOX_PX = 16.0
 TICK_GAP_PX = 48.0
-#: Font sizes (points) of the model names in boxes; below the least, names are omitted.
-NAME_PT = 7.5
-LEAST_NAME_PT = 5.0
-#: Pixels per character of a name at NAME_PT, written across a box.
-CHAR_PX = 6.2
+#: A box narrower than this is not readable (boxes merge into a bar).
+MIN_BOX_PX = 4.0
+#: Width of the unnamed boxes a busy lane narrows to make room for the named ones.
+THIN_PX = 5.0
 #: Inches outside the time axis: lane labels on the left, a margin on the right.
 LEFT_IN = 1.3
 RIGHT_IN = 0.3
@@ -61,17 +74,105 @@ class Layout:
     #: Data units per inch of the time axis, and the axis width in inches.
     per_inch: float
     axis_in: float
-    #: Font size of model names, whether only the touched instances are named,
-    #: and whether names are written across the boxes (else upwards).
-    name_pt: float
-    sparse_names: bool
-    across: bool
+    #: The instances whose boxes carry their model's name (written across).
+    named: frozenset[Instance]
+    #: Lanes with at least one unnamed box (the picture lists their order).
+    unnamed_lanes: tuple[str, ...]
+    #: Pixels of the narrowest box.
+    narrowest_px: float
     compressed: bool
+
+    @property
+    def px_per_unit(self) -> float:
+        return DPI / self.per_inch
+
+    @property
+    def name_pt(self) -> float:
+        return NAME_PT
 
 
 def base_step(steps: Sequence[Step], timesteps: dict[str, int]) -> int:
     """The gcd of the drawn steps' timesteps and instants (phased processors included)."""
     return gcd_of(v for s in steps for v in (timesteps[s.processor], s.time))
+
+
+def axis_px(width_px: float = MAX_WIDTH_PX) -> float:
+    """Pixels of the time axis in a picture ``width_px`` wide."""
+    return width_px - (LEFT_IN + RIGHT_IN) * DPI
+
+
+def lane_slots(steps: Sequence[Step], timesteps: dict[str, int]) -> dict[str, float]:
+    """Each lane's box width in time units: its timestep over its busiest step's jobs."""
+    slot: dict[str, float] = {}
+    for s in steps:
+        w = timesteps[s.processor] / max(len(s.jobs), 1)
+        slot[s.processor] = min(slot.get(s.processor, w), w)
+    return slot
+
+
+def _thin(budget: float, wide: Sequence[float], n: int) -> float:
+    """The width of the ``n - len(wide)`` other boxes of a step of ``budget`` pixels
+    whose named boxes need ``wide`` pixels (a named box never narrower than the others)."""
+    need = sorted(wide, reverse=True)
+    for m in range(len(need) + 1):
+        if m == n:
+            return float("inf")
+        u = (budget - sum(need[:m])) / (n - m)
+        if m == len(need) or need[m] <= u:
+            return u
+    return 0.0  # unreachable: the last m returns
+
+
+@dataclass(frozen=True, slots=True)
+class _Need:
+    """Pixels per time unit each way of writing the names needs."""
+
+    every_name: float
+    emphasis: float | None
+    uniform: float
+
+
+def _needs(
+    steps: Sequence[Step],
+    timesteps: dict[str, int],
+    slot: dict[str, float],
+    emph: Collection[Instance],
+) -> _Need:
+    every = max((name_px(j.model) / slot[s.processor] for s in steps for j in s.jobs), default=0.0)
+    emphasis: float | None = None
+    if emph:
+        emphasis = 0.0
+        for s in steps:
+            wide = [max(name_px(j.model), THIN_PX) for j in s.jobs if j.instance in emph]
+            px = sum(wide) + (len(s.jobs) - len(wide)) * THIN_PX
+            emphasis = max(emphasis, px / timesteps[s.processor])
+    uniform = BOX_PX / min(slot.values(), default=1.0)
+    return _Need(every, emphasis, uniform)
+
+
+def choose_scale(
+    steps: Sequence[Step],
+    timesteps: dict[str, int],
+    span: float,
+    *,
+    emphasis: Collection[Instance] = (),
+    width_px: float = MAX_WIDTH_PX,
+    min_width_px: float | None = None,
+) -> float:
+    """Pixels per time unit of a linear axis over ``span``: every name written if the
+    width allows, else the emphasised ones, else boxes of :data:`BOX_PX` (the width
+    cap wins). A short window is stretched to ``min_width_px`` (default
+    :data:`MIN_AXIS_IN`) rather than drawn tiny."""
+    need = _needs(steps, timesteps, lane_slots(steps, timesteps), emphasis)
+    cap = axis_px(width_px) / span
+    floor = (MIN_AXIS_IN * DPI if min_width_px is None else axis_px(min_width_px)) / span
+    if need.every_name <= cap:
+        s = need.every_name
+    elif need.emphasis is not None and need.emphasis <= cap:
+        s = need.emphasis
+    else:
+        s = min(need.uniform, cap)
+    return max(s, min(floor, cap))
 
 
 def layout(
@@ -82,43 +183,103 @@ def layout(
     start: int,
     stop: int,
     compress: bool = False,
+    emphasis: Collection[Instance] = (),
+    scale: float | None = None,
+    width_px: float = MAX_WIDTH_PX,
+    min_width_px: float | None = None,
 ) -> Layout:
-    """Place ``steps`` (already limited to the drawn ``lanes``) over ``[start, stop)``."""
+    """Place ``steps`` (already limited to the drawn ``lanes``) over ``[start, stop)``.
+
+    ``emphasis`` names the instances to name first; ``scale`` (pixels per
+    time unit) overrides :func:`choose_scale`, so that several panels share one axis.
+    """
     lane_y = {name: float(-i) for i, name in enumerate(lanes)}
-    longest = max((len(j.model) for s in steps for j in s.jobs), default=1)
     if compress:
-        return _compressed(steps, timesteps, lane_y, (start, stop), longest)
-    slot = min(timesteps[s.processor] / max(len(s.jobs), 1) for s in steps)
-    slot = min(slot, float(base_step(steps, timesteps)))
-    boxes: dict[Instance, tuple[float, float, float]] = {}
+        return _compressed(steps, timesteps, lane_y, (start, stop), (width_px, min_width_px))
+    slot = lane_slots(steps, timesteps)
+    span = _reach(steps, slot, stop, emphasis) - start
+    s_px = scale or choose_scale(
+        steps, timesteps, span, emphasis=emphasis, width_px=width_px, min_width_px=min_width_px
+    )
+    need = _needs(steps, timesteps, slot, emphasis)
+    emph = emphasis if need.emphasis is not None and s_px >= need.emphasis * 0.999 else ()
+    widths = _widths(steps, timesteps, slot, s_px, emph)
+    placed: dict[Instance, tuple[float, float, float]] = {}
     for s in steps:
+        x = float(s.time)
         for j in s.jobs:
-            boxes[j.instance] = (s.time + j.rank * slot, lane_y[s.processor], slot)
-    # The axis reaches past `stop` if the last step's boxes do: they are drawn whole.
+            w = widths[j.instance] / s_px
+            placed[j.instance] = (x, lane_y[s.processor], w)
+            x += w
+    # The axis ends at `stop`, or past it as far as an emphasised box reaches (drawn
+    # whole); the other boxes end with the axis, like the steps.
     x_min = float(start)
-    x_max = max([float(stop), *(x + w for x, _, w in boxes.values())])
-    per_px = _scale(slot, x_max - x_min, longest)
-    rects: list[tuple[str, float, float, int]] = []
-    for s in steps:
-        ts = timesteps[s.processor]
-        rects.append((s.processor, float(s.time), min(float(s.time + ts), x_max), s.time // ts))
+    x_max = max([float(stop), *(x + w for i, (x, _, w) in placed.items() if i in emphasis)])
+    boxes = {i: (x, y, min(w, x_max - x)) for i, (x, y, w) in placed.items() if x < x_max}
+    rects = tuple(
+        (
+            s.processor,
+            float(s.time),
+            min(float(s.time + timesteps[s.processor]), x_max),
+            s.time // timesteps[s.processor],
+        )
+        for s in steps
+    )
     base = base_step(steps, timesteps)
     every = base
     for k in _nice():
         every = base * k
-        if every / per_px >= TICK_GAP_PX + 6 * len(str(stop)):
+        if every * s_px >= TICK_GAP_PX + 6 * len(str(stop)):
             break
     first = -(-start // every) * every
     ticks = tuple((float(t), str(t)) for t in range(first, int(x_max) + 1, every))
+    window = (start, stop, x_min, x_max)
+    # A box cut by the axis' end is no narrower for that: its width is its lane's.
+    narrowest = min((placed[i][2] * s_px for i in boxes), default=float("inf"))
     return _finish(
+        steps,
         (boxes, rects, lane_y),
         ticks,
         (),
-        (start, stop, x_min, x_max),
-        (per_px, slot),
+        window,
+        s_px=s_px,
         compressed=False,
-        longest=longest,
+        narrowest=narrowest,
     )
+
+
+def _reach(
+    steps: Sequence[Step], slot: dict[str, float], stop: int, emphasis: Collection[Instance]
+) -> float:
+    """How far the emphasised boxes reach at their lanes' widths (they are drawn whole)."""
+    reach = float(stop)
+    for s in steps:
+        last = max((k for k, j in enumerate(s.jobs) if j.instance in emphasis), default=-1)
+        reach = max(reach, s.time + (last + 1) * slot[s.processor])
+    return reach
+
+
+def _widths(
+    steps: Sequence[Step],
+    timesteps: dict[str, int],
+    slot: dict[str, float],
+    s_px: float,
+    emphasis: Collection[Instance],
+) -> dict[Instance, float]:
+    """Pixels of every box: its lane's width, or, with an emphasis, named boxes as wide
+    as their names and the lane's others as wide as its tightest step leaves them."""
+    thin: dict[str, float] = {p: w * s_px for p, w in slot.items()}
+    if emphasis:
+        for s in steps:
+            wide = [name_px(j.model) for j in s.jobs if j.instance in emphasis]
+            u = _thin(timesteps[s.processor] * s_px, wide, len(s.jobs))
+            thin[s.processor] = min(thin[s.processor], u)
+    out: dict[Instance, float] = {}
+    for s in steps:
+        u = thin[s.processor]
+        for j in s.jobs:
+            out[j.instance] = max(name_px(j.model), u) if j.instance in emphasis else u
+    return out
 
 
 def _compressed(
@@ -126,9 +287,10 @@ def _compressed(
     timesteps: dict[str, int],
     lane_y: dict[str, float],
     window: tuple[int, int],
-    longest: int,
+    widths: tuple[float, float | None],
 ) -> Layout:
     start, stop = window
+    width_px, min_width_px = widths
     gap = 0.5  # columns between two instants
     width: dict[int, int] = {}
     for s in steps:
@@ -148,70 +310,53 @@ def _compressed(
         rects.append((s.processor, x0[s.time], right, s.time // ts))
         for j in s.jobs:
             boxes[j.instance] = (x0[s.time] + j.rank, lane_y[s.processor], 1.0)
-    per_px = _scale(1.0, x, longest)
-    keep = max(1, int(-(-TICK_GAP_PX * per_px // min(width[t] + gap for t in times))))
+    # One column per box: every name if the width allows, else boxes of BOX_PX.
+    every = max((name_px(j.model) for s in steps for j in s.jobs), default=BOX_PX)
+    cap = axis_px(width_px) / x
+    s_px = every if every <= cap else min(BOX_PX, cap)
+    floor = MIN_AXIS_IN * DPI if min_width_px is None else axis_px(min_width_px)
+    s_px = max(s_px, min(floor / x, cap))
+    keep = max(1, int(-(-TICK_GAP_PX // (s_px * min(width[t] + gap for t in times)))))
     ticks = tuple((x0[t], str(t)) for i, t in enumerate(times) if i % keep == 0)
     breaks = tuple(x0[t] - gap / 2 for t in times[1:])
     return _finish(
-        (boxes, rects, lane_y),
+        steps,
+        (boxes, tuple(rects), lane_y),
         ticks,
         breaks,
         (start, stop, -gap / 2, x),
-        (per_px, 1.0),
+        s_px=s_px,
         compressed=True,
-        longest=longest,
     )
 
 
 def _nice() -> list[int]:
-    return [k * m for m in (1, 10, 100, 1000, 10_000, 100_000) for k in (1, 2, 5)]
-
-
-def _scale(slot: float, span: float, longest: int) -> float:
-    """Data units per pixel: a box of ``slot`` is wide enough for a name written
-    across it if the width cap allows, else :data:`BOX_PX` for a name written
-    upwards, and narrower still over a long window (the cap wins).
-
-    A short window is stretched to :data:`MIN_AXIS_IN` rather than drawn tiny.
-    """
-    axis_px = MAX_WIDTH_PX - (LEFT_IN + RIGHT_IN) * DPI
-    across = _across_px(longest)
-    want = across if span / slot * across <= axis_px else BOX_PX
-    per_px = max(slot / want, span / axis_px)
-    return min(per_px, span / (MIN_AXIS_IN * DPI))
-
-
-def _across_px(longest: int) -> float:
-    """Pixels a name of ``longest`` characters needs written across a box."""
-    return longest * CHAR_PX + 8
+    return [k * m for m in (1, 10, 100, 1000, 10_000, 100_000, 1_000_000) for k in (1, 2, 5)]
 
 
 _Placed = tuple[
     dict[Instance, tuple[float, float, float]],
-    list[tuple[str, float, float, int]],
+    tuple[tuple[str, float, float, int], ...],
     dict[str, float],
 ]
 
 
 def _finish(
+    steps: Sequence[Step],
     placed: _Placed,
     ticks: tuple[tuple[float, str], ...],
     breaks: tuple[float, ...],
     window: tuple[int, int, float, float],
-    scale: tuple[float, float],
     *,
+    s_px: float,
     compressed: bool,
-    longest: int,
+    narrowest: float | None = None,
 ) -> Layout:
     boxes, rects, lane_y = placed
-    per_px, slot = scale
     start, stop, x_min, x_max = window
-    axis_in = (x_max - x_min) / (per_px * DPI)
-    box_px = slot / per_px
-    # A rotated name is about 2.1 px wide per point at DPI 110.
-    name_pt = min(NAME_PT, (box_px - 2) / 2.1)
-    sparse = name_pt < LEAST_NAME_PT
-    across = box_px >= _across_px(longest)
+    job = {j.instance: (j.model, s.processor) for s in steps for j in s.jobs}
+    named = frozenset(i for i, (_, _, w) in boxes.items() if w * s_px >= name_px(job[i][0]) - 0.01)
+    unnamed = {job[i][1] for i in boxes if i not in named}
     return Layout(
         start=start,
         stop=stop,
@@ -219,32 +364,17 @@ def _finish(
         x_max=x_max,
         lanes=lane_y,
         boxes=boxes,
-        steps=tuple(rects),
+        steps=rects,
         ticks=ticks,
         breaks=breaks,
-        per_inch=per_px * DPI,
-        axis_in=axis_in,
-        name_pt=NAME_PT if across else max(name_pt, LEAST_NAME_PT),
-        sparse_names=sparse and not across,
-        across=across,
+        per_inch=DPI / s_px,
+        axis_in=(x_max - x_min) * s_px / DPI,
+        named=named,
+        unnamed_lanes=tuple(p for p in lane_y if p in unnamed),
+        narrowest_px=(
+            min((w * s_px for _, _, w in boxes.values()), default=float("inf"))
+            if narrowest is None
+            else narrowest
+        ),
         compressed=compressed,
     )
-
-
-def named(layout: Layout, touched: Collection[Instance]) -> set[Instance]:
-    """The instances whose boxes carry their model's name."""
-    if not layout.sparse_names:
-        return set(layout.boxes)
-    return {i for i in touched if i in layout.boxes}
-
-
-@dataclass(frozen=True, slots=True)
-class Highlight:
-    """One legend entry: arrows in one colour, each a producer -> consumer instance pair."""
-
-    label: str
-    color: str
-    edges: tuple[tuple[Instance, Instance], ...]
-    bold: bool = False
-    #: Edges drawn dashed (a coincidence's newest data).
-    dashed: tuple[tuple[Instance, Instance], ...] = ()

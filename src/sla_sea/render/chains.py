@@ -1,10 +1,19 @@
-"""The cause-effect chain figures as text: one table, then the witness job chains."""
+"""The cause-effect chain figures as text: one table, then the witness job chains.
+
+:func:`job_chain` is the one way a job chain is written for people, by the
+text report and the HTML report alike.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from sla_sea.analysis.chains import ChainMetrics
+from sla_sea.analysis.chains import ChainMetrics, JobChain
+
+
+def job_chain(chain: JobChain) -> str:
+    """``A@0 -> B@10 -> C@20 [0, 30]``: the jobs, first model to last, and the interval."""
+    return f"{' -> '.join(str(j) for j in chain.jobs)} [{chain.start}, {chain.end}]"
 
 
 def chain_table(items: Sequence[tuple[str, ChainMetrics]], indent: str = "  ") -> list[str]:
@@ -28,12 +37,15 @@ def chain_table(items: Sequence[tuple[str, ChainMetrics]], indent: str = "  ") -
     ]
     for name, m in items:
         lines.append(f"{indent}{name}:")
-        lines.append(f"{indent}  max data age {m.max_data_age}: {m.witness_max_data_age}")
         lines.append(
-            f"{indent}  max reaction time {m.max_reaction_time}: {m.witness_max_reaction_time}"
+            f"{indent}  max data age {m.max_data_age}: {job_chain(m.witness_max_data_age)}"
+        )
+        lines.append(
+            f"{indent}  max reaction time {m.max_reaction_time}: "
+            f"{job_chain(m.witness_max_reaction_time)}"
         )
         lines.append(
             f"{indent}  min reduced data age {m.min_reduced_data_age}: "
-            f"{m.witness_min_reduced_data_age}"
+            f"{job_chain(m.witness_min_reduced_data_age)}"
         )
     return lines

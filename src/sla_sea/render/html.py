@@ -23,6 +23,7 @@ from typing import Any
 
 from sla_sea.analysis.report import Report
 from sla_sea.outcome import Outcome, outcome_code
+from sla_sea.pictures.highlights import VIOLATION, order_note, violation_highlight
 from sla_sea.pictures.timeline import Timeline
 from sla_sea.render.html_assets import CSS, JS, script_hash
 from sla_sea.render.html_diag import diagnostic_html
@@ -38,7 +39,7 @@ from sla_sea.render.html_sections import (
 )
 from sla_sea.render.json import outcome_to_dict
 from sla_sea.render.protocol import DEFAULT, RenderOptions
-from sla_sea.render.svg_timeline import VIOLATION, StepCache, arrows_of, timeline_svg
+from sla_sea.render.svg_timeline import Picture, StepCache, timeline_svg
 
 #: Timelines drawn per mapping (a large system may violate hundreds of constraints).
 MAX_TIMELINES = 40
@@ -61,22 +62,36 @@ def _diag_for(c: Mapping[str, Any], diags: Sequence[Mapping[str, Any]]) -> Mappi
     return None
 
 
+def _legend(pic: Picture, timeline: Timeline) -> str:
+    """The picture's legend as a table: per highlight its header, then a row per arrow style."""
+    rows: list[str] = []
+    for a in pic.arrows:
+        rows.append(f'<tr><th colspan="2">{esc(a.label)}</th></tr>')
+        for e in a.entries:
+            cls = {"solid": "sw", "dashed": "sw dash"}.get(e.style)
+            sw = f'<span class="{cls}" style="color:{a.color}"></span>' if cls else ""
+            text = "<br>".join(esc(line.strip()) for line in e.text.split("\n"))
+            rows.append(f"<tr><td>{sw}</td><td>{text}</td></tr>")
+    rows.append(
+        f'<tr><td><span class="sw box" style="border-color:{VIOLATION}"></span></td>'
+        "<td>first violating instance</td></tr>"
+    )
+    for lane in pic.unnamed_lanes:
+        note = order_note(lane, timeline.sea.processor(lane).order)
+        if note is not None:
+            rows.append(f"<tr><td></td><td>{esc(note)} (hover a box for its name)</td></tr>")
+    return f'<table class="legend"><tbody>{"".join(rows)}</tbody></table>'
+
+
 def _timeline(en: Entry, c: Mapping[str, Any], j: int, timeline: _Drawing | None) -> str:
-    arrows, focus = arrows_of(c)
-    pic = None
-    if timeline is not None:
-        tl, cache = timeline
-        pic = timeline_svg(tl, arrows, focus, uid=f"m{en.index}c{j}", cache=cache)
+    got = violation_highlight(c)
+    if timeline is None or got is None:
+        return ""
+    tl, cache = timeline
+    arrows, focus = got
+    pic = timeline_svg(tl, [arrows], [focus], uid=f"m{en.index}c{j}", cache=cache)
     if pic is None:
         return ""
-    legend = "".join(
-        f'<li><span class="sw" style="background:{a.color}"></span>{esc(a.label)}</li>'
-        for a in pic.arrows
-    )
-    legend += (
-        f'<li><span class="sw box" style="border-color:{VIOLATION}"></span>'
-        "first violating instance</li>"
-    )
     hidden = (
         f"<p class='muted'>Only the {pic.shown} instances on the traces are drawn; "
         f"{pic.hidden} other instances of this window are left out.</p>"
@@ -86,7 +101,7 @@ def _timeline(en: Entry, c: Mapping[str, Any], j: int, timeline: _Drawing | None
     return (
         "<h3>Timeline of the first violating instance "
         "<span class='muted'>(hover a box: the instance and what it read)</span></h3>"
-        f'<div class="tl-wrap">{pic.svg}</div><ul class="legend">{legend}</ul>{hidden}'
+        f'<div class="tl-wrap">{pic.svg}</div>{_legend(pic, tl)}{hidden}'
     )
 
 

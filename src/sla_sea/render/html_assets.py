@@ -59,10 +59,14 @@ CSS = """
 .slar .help{background:#ddf4ff;border-radius:6px;padding:6px 10px;margin:8px 0}
 .slar .tl-wrap{overflow-x:auto;border:1px solid #d8dee4;border-radius:6px;padding:6px;
  margin:8px 0 4px;background:#fff}
-.slar .legend{list-style:none;padding:0;margin:4px 0;font-size:12.5px}
-.slar .legend li{margin:2px 0}.slar .sw{display:inline-block;width:22px;height:4px;
- vertical-align:middle;margin-right:6px;border-radius:2px}
+.slar table.legend{margin:4px 0;font-size:12.5px;border:none}
+.slar table.legend th,.slar table.legend td{border:none;padding:1px 8px 1px 0;background:none}
+.slar table.legend th{font-weight:600;padding-top:4px}
+.slar .sw{display:inline-block;width:26px;height:0;border-top:3px solid currentColor;
+ vertical-align:middle}
+.slar .sw.dash{border-top-style:dashed}
 .slar .sw.box{height:10px;width:16px;border:2px solid #C00000;background:#fff}
+.slar svg.timeline{display:block;width:100%;height:auto}
 .slar svg.timeline text{font:12px system-ui,"DejaVu Sans",sans-serif;fill:#102030}
 .slar svg.timeline text.stitle{font-size:13px;font-weight:600}
 .slar svg.timeline .job text{text-anchor:middle}

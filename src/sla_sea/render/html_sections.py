@@ -14,8 +14,10 @@ from html import escape
 from pathlib import PurePath
 from typing import Any
 
+from sla_sea.analysis.chains import JobChain
 from sla_sea.analysis.report import Report
 from sla_sea.outcome import Outcome
+from sla_sea.render.chains import job_chain
 
 #: Constraint keys shown by name; any other key is listed under "more figures".
 KNOWN = frozenset(
@@ -180,6 +182,14 @@ def matrix(entries: Sequence[Entry]) -> str:
     )
 
 
+def witness(value: Any) -> str:
+    """A witness job chain as the text report writes it (``A@0 -> B@10 [0, 30]``)."""
+    try:
+        return job_chain(JobChain.from_dict(value))
+    except ValueError:
+        return compact(value)  # a form this version does not know: shown as it is
+
+
 def chain(c: Mapping[str, Any], unit: str) -> str:
     ch = c.get("chain")
     if not isinstance(ch, Mapping):
@@ -190,11 +200,11 @@ def chain(c: Mapping[str, Any], unit: str) -> str:
     wit: Mapping[str, Any] = raw if isinstance(raw, Mapping) else {}
     body = "".join(
         f"<tr><td>{esc(label)}</td><td class='n'>{esc(compact(ch[k]))}</td>"
-        f"<td>{esc(compact(wit[k])) if k in wit else ''}</td></tr>"
+        f"<td>{esc(witness(wit[k])) if k in wit else ''}</td></tr>"
         for k, label in rows
     )
     extra = "".join(
-        f"<tr><td>{esc(k)}</td><td></td><td>{esc(compact(v))}</td></tr>"
+        f"<tr><td>{esc(k)}</td><td></td><td>{esc(witness(v))}</td></tr>"
         for k, v in wit.items()
         if k not in ch
     )

@@ -1,48 +1,49 @@
 """The timeline of a violation as inline SVG, drawn without matplotlib.
 
 The same picture as ``sla plot`` (the paper's Figs. 14 and 15), placed by the
-same pure layout (:mod:`sla_sea.pictures.layout`): one lane per processor, a
-linear time axis on which a step spans its processor's timestep (phased
-processors at their real instants), one box per model instance in its order
-inside the step, and arrows from each read to the producer instance it reads,
-in the colours and legend entries of :mod:`.svg_traces`.
+same pure layout (:mod:`sla_sea.pictures.layout`) and highlighting the same
+arrows (:mod:`sla_sea.pictures.highlights`): one lane per processor, a linear
+time axis on which a step spans its processor's timestep (phased processors at
+their real instants), one box per model instance in its order inside the step,
+names written across the boxes wide enough for them, and arrows from each
+read to the producer instance it reads. The picture is laid out for the width
+of the report's column (:data:`WIDTH_PX`) and scales down with it.
 
 Only what explains a violation is drawn: the lanes of the processors the
 traces touch, the steps of the window they span and, when that window still
 holds more than ``max_boxes`` instances (a large system), only the instances
-on the traces. Every box carries a ``<title>`` (the browser's tooltip) naming
-the instance, what each of its inputs read and from which instance.
+on the traces. When the boxes of that window would be too narrow to read
+(a trace spanning a long time), the axis is compressed instead: one column
+per step instant, drawn as a broken axis. Every box carries a ``<title>``
+(the browser's tooltip) naming the instance, what each of its inputs read and
+from which instance.
 """
 
 from __future__ import annotations
 
 from collections.abc import Collection, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from html import escape
 from math import ceil
 
-from sla_sea.pictures.layout import DPI, RIGHT_IN, Layout, layout, named
+from sla_sea.pictures.density import arithmetic_count
+from sla_sea.pictures.fonts import DPI
+from sla_sea.pictures.highlights import Highlight
+from sla_sea.pictures.layout import LEFT_IN, MIN_BOX_PX, RIGHT_IN, Layout, layout
+from sla_sea.pictures.panels import traced_steps
 from sla_sea.pictures.timeline import Job, Step, Timeline
-from sla_sea.render.svg_traces import PALETTE, VIOLATION, Arrows, arrows_of
 from sla_sea.semantics.chain import Instance
 from sla_sea.semantics.clock import base_step
-
-__all__ = [
-    "PALETTE",
-    "VIOLATION",
-    "Arrows",
-    "Picture",
-    "StepCache",
-    "arrows_of",
-    "timeline_svg",
-]
 
 #: Above this many instances in the window, only the instances on the traces are drawn.
 MAX_BOXES = 120
 #: Reads listed one by one in a box's tooltip.
 MAX_TOOLTIP_READS = 12
+#: The picture's width: the report's column (1280 px page, margins and borders).
+WIDTH_PX = 1190.0
 PX_PER_PT = DPI / 72
-LANE_GAP = 58.0  # px between the steps of two lanes: room for the arrows
+BOX_H = 30.0  # px: one line of names
+LANE_GAP = 62.0  # px between the steps of two lanes: room for the arrows
 TOP = 40.0
 AXIS_H = 44.0
 
@@ -52,9 +53,11 @@ class Picture:
     """An SVG drawing and what the reader needs beside it."""
 
     svg: str
-    arrows: tuple[Arrows, ...]
+    arrows: tuple[Highlight, ...]
     shown: int
     hidden: int  # instances of the window left out (large systems)
+    #: Lanes with unnamed boxes (too narrow for their names).
+    unnamed_lanes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,15 +81,8 @@ class _Px:
         return self.x(x), self.ys[lane], w * self.scale
 
 
-def _box_height(lay: Layout, longest: int) -> float:
-    """Pixels, as ``sla plot`` sizes them: a line across, or the name's length upwards."""
-    if lay.across:
-        return 0.32 * DPI
-    return max(0.45, 0.075 * longest * lay.name_pt / 7.5 + 0.2) * DPI
-
-
-def _pixels(lay: Layout, lanes: Sequence[str], longest: int, label_w: float) -> _Px:
-    box_h = _box_height(lay, longest)
+def _pixels(lay: Layout, lanes: Sequence[str], label_w: float) -> _Px:
+    box_h = BOX_H
     pitch = 1.24 * box_h + LANE_GAP
     lane_y = {p: TOP + 0.62 * box_h + 6 + i * pitch for i, p in enumerate(lanes)}
     scale = DPI / lay.per_inch
@@ -105,12 +101,11 @@ def _lane_times(timeline: Timeline, lanes: Sequence[str], start: int, stop: int)
 
 def _count(timeline: Timeline, lanes: Sequence[str], start: int, stop: int) -> int:
     """Instances of the lanes' models in ``[start, stop)``, counted without enumerating them."""
-    n = 0
-    for p in lanes:
-        for name in timeline.sea.processor(p).order:
-            m = timeline.sla.model(name)
-            n += max(0, -((m.offset - stop) // m.period) - -((m.offset - start) // m.period))
-    return n
+    return sum(
+        arithmetic_count(m.offset, m.period, start, stop)
+        for p in lanes
+        for m in (timeline.sla.model(name) for name in timeline.sea.processor(p).order)
+    )
 
 
 #: Steps already computed, by instant and processor (the violations of one page share them).
@@ -128,16 +123,6 @@ def _steps(
             for st in timeline.steps(t, t + 1, processors=missing):
                 cache[(t, st.processor)] = st
         out.extend(cache[(t, p)] for p in lanes if (t, p) in cache)
-    return out
-
-
-def _only(steps: Sequence[Step], keep: Collection[Instance]) -> list[Step]:
-    """The steps that run a kept instance, holding only those, ranked anew for the layout."""
-    out: list[Step] = []
-    for s in steps:
-        jobs = [j for j in s.jobs if j.instance in keep]
-        if jobs:
-            out.append(replace(s, jobs=tuple(replace(j, rank=k) for k, j in enumerate(jobs))))
     return out
 
 
@@ -175,6 +160,8 @@ def _boxes_svg(
 ) -> list[str]:
     out: list[str] = []
     for j in jobs:
+        if j.instance not in px.lay.boxes:
+            continue  # after the window's end
         x, y, w = px.box(j.instance)
         pad = min(0.08 * w, 1.5)
         cls = "job hot" if j.instance in focus else "job"
@@ -189,12 +176,6 @@ def _boxes_svg(
 
 def _label(px: _Px, cx: float, y: float, name: str) -> str:
     size = f'style="font-size:{px.font:.1f}px"'
-    if not px.lay.across:
-        x = cx + px.font * 0.35
-        return (
-            f'<text {size} x="{x:.1f}" y="{y:.1f}" transform="rotate(-90 {x:.1f} {y:.1f})">'
-            f"{escape(name)}</text>"
-        )
     return f'<text {size} x="{cx:.1f}" y="{y + px.font * 0.35:.1f}">{escape(name)}</text>'
 
 
@@ -219,7 +200,7 @@ def _arrow_path(px: _Px, src: Instance, dst: Instance, k: int, n: int) -> str:
     )
 
 
-def _arrows_svg(px: _Px, arrows: Sequence[Arrows], uid: str) -> list[str]:
+def _arrows_svg(px: _Px, arrows: Sequence[Highlight], uid: str) -> list[str]:
     out: list[str] = []
     arriving: dict[Instance, int] = {}
     for a in arrows:
@@ -250,11 +231,15 @@ def _arrows_svg(px: _Px, arrows: Sequence[Arrows], uid: str) -> list[str]:
 
 
 def _caption(timeline: Timeline, lay: Layout) -> str:
-    text = (
-        f"logical time ({timeline.sla.time_unit}); a step spans its timestep, "
-        "boxes run left to right from each step's start"
+    unit = timeline.sla.time_unit
+    if lay.compressed:
+        return (
+            f"logical time ({unit}), compressed: one column per step instant, not to scale "
+            "(each // is a break); boxes run left to right within a step"
+        )
+    return (
+        f"logical time ({unit}); a step spans its timestep, boxes run left to right from its start"
     )
-    return text + ("; models named on the drawn instances only" if lay.sparse_names else "")
 
 
 def _lane_note(timeline: Timeline, lane: str) -> str:
@@ -275,6 +260,10 @@ def _axis_svg(timeline: Timeline, px: _Px, lanes: Sequence[str], bottom: float) 
             f'y2="{bottom + 4:.1f}"/><text class="tick" x="{px.x(x):.1f}" y="{bottom + 16:.1f}" '
             f'text-anchor="middle">{escape(t)}</text>'
         )
+    out.extend(
+        f'<text class="tick" x="{px.x(x):.1f}" y="{bottom + 4:.1f}" text-anchor="middle">//</text>'
+        for x in lay.breaks
+    )
     out.append(
         f'<text class="tick" x="{px.left:.1f}" y="{bottom + 34:.1f}">'
         f"{escape(_caption(timeline, lay))}</text>"
@@ -295,9 +284,33 @@ def _window(timeline: Timeline, touched: Collection[Instance]) -> tuple[int, int
     return start, (max(i.time for i in touched) // base + 1) * base
 
 
+def _layout(
+    steps: Sequence[Step], timeline: Timeline, lanes: Sequence[str], window: tuple[int, int],
+    touched: Collection[Instance],
+) -> Layout:  # fmt: skip
+    """The linear layout at the column's width; compressed when its boxes would be too narrow."""
+    timesteps = {p.name: p.timestep for p in timeline.sea.processors}
+    start, stop = window
+    chars = max(max(len(p), len(_lane_note(timeline, p))) for p in lanes)
+    # The layout's margins are sla plot's; the SVG's lane labels take label_w instead.
+    width = WIDTH_PX - _label_width(chars) + LEFT_IN * DPI
+    for compress in (False, True):
+        lay = layout(
+            steps, timesteps, lanes, start=start, stop=stop, compress=compress,
+            emphasis=touched, width_px=width, min_width_px=width,
+        )  # fmt: skip
+        if lay.narrowest_px >= MIN_BOX_PX:
+            break
+    return lay
+
+
+def _label_width(chars: int) -> float:
+    return min(max(chars * 7.2 + 24, 80.0), 240.0)
+
+
 def timeline_svg(
     timeline: Timeline,
-    arrows: Sequence[Arrows],
+    arrows: Sequence[Highlight],
     focus: Sequence[Instance],
     *,
     uid: str = "t",
@@ -316,46 +329,47 @@ def timeline_svg(
     start, stop = _window(timeline, touched)
     procs = {timeline.sea.processor_of(i.model).name for i in touched}
     lanes = [p.name for p in timeline.sea.processors if p.name in procs]
-    total = _count(timeline, lanes, start, stop)
-    if total > max_boxes:
-        # Too many to read: only the instances on the traces, in the steps that run them.
-        full = _steps(timeline, lanes, sorted({i.time for i in touched}), cache)
-        steps = _only(full, touched)
-    else:
-        full = steps = _steps(timeline, lanes, _lane_times(timeline, lanes, start, stop), cache)
+    for _ in range(2):
+        total = _count(timeline, lanes, start, stop)
+        if total > max_boxes:
+            # Too many to read: only the instances on the traces, in the steps that run them.
+            full = _steps(timeline, lanes, sorted({i.time for i in touched}), cache)
+            steps = traced_steps(full, touched)
+        else:
+            times = _lane_times(timeline, lanes, start, stop)
+            full = steps = _steps(timeline, lanes, times, cache)
+        lay = _layout(steps, timeline, lanes, (start, stop), touched)
+        if lay.compressed or lay.x_max <= stop:
+            break
+        # The traced boxes reach past the window: let every lane reach as far.
+        base = base_step(timeline.sea)
+        stop = ceil(lay.x_max / base) * base
     # Tooltips tell each instance's place in its real step, whatever the picture keeps.
     jobs = [j for st in full for j in st.jobs if j.instance in touched or full is steps]
-    timesteps = {p.name: p.timestep for p in timeline.sea.processors}
-    lay = layout(steps, timesteps, lanes, start=start, stop=stop)
-    longest = max((len(j.model) for j in jobs), default=1)
     chars = max(max(len(p), len(_lane_note(timeline, p))) for p in lanes)
-    label_w = min(max(chars * 7.2 + 24, 80.0), 240.0)
-    px = _pixels(lay, lanes, longest, label_w)
+    label_w = _label_width(chars)
+    px = _pixels(lay, lanes, label_w)
     bottom = max(px.lanes.values()) + 0.62 * px.box_h + 12
-    shown_stop = max(stop, ceil(lay.x_max))
+    shown_stop = stop if lay.compressed else max(stop, ceil(lay.x_max))
     title = (
         f"{timeline.sla.name} on {timeline.sea.name}: predicted execution "
         f"[{start}, {shown_stop}) {timeline.sla.time_unit}"
     )
-    # Room for the longest text line too (a narrow picture of one or two steps).
-    text_w = label_w + max(8.0 * len(title), 6.6 * len(_caption(timeline, lay)))
-    width = max(px.x(lay.x_max) + RIGHT_IN * DPI, text_w)
+    width = max(px.x(lay.x_max) + RIGHT_IN * DPI, WIDTH_PX)
     height = bottom + AXIS_H
-    # A picture of a few steps is drawn larger, so that its labels read like the page's text.
-    zoom = min(max(900 / width, 1.0), 1.3)
     body = [
         *_steps_svg(px),
-        *_boxes_svg(timeline, px, jobs, set(focus), named(lay, touched)),
+        *_boxes_svg(timeline, px, jobs, set(focus), set(lay.named)),
         *_arrows_svg(px, arrows, uid),
         *_axis_svg(timeline, px, lanes, bottom),
     ]
     svg = (
         f'<svg class="timeline" xmlns="http://www.w3.org/2000/svg" role="img" '
-        f'width="{width * zoom:.0f}" height="{height * zoom:.0f}" '
+        f'width="{width:.0f}" height="{height:.0f}" '
         f'viewBox="0 0 {width:.0f} {height:.0f}">'
         f"<title>{escape(title)}</title>"
         f'<text class="stitle" x="{label_w:.1f}" y="18">{escape(title)}</text>'
         + "".join(body)
         + "</svg>"
     )
-    return Picture(svg, tuple(arrows), len(jobs), max(total - len(jobs), 0))
+    return Picture(svg, tuple(arrows), len(jobs), max(total - len(jobs), 0), lay.unnamed_lanes)
