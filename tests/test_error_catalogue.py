@@ -168,6 +168,24 @@ _SSD = (
     '<osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation>'
     "</ssd:Annotations></ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n"
 )
+#: `_SSD` without the OSP annotation: no master by default.
+_SSD_PLAIN = _SSD.format(b_type="Real", extra="").split("<ssd:DefaultExperiment>")[0] + (
+    "</ssd:SystemStructureDescription>\n"
+)
+_SSD_NO_MASTER = (
+    '<ssd:SystemStructureDescription name="s" version="1.0"'
+    ' xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"'
+    ' xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">\n'
+    '<ssd:System name="top"><ssd:Elements>\n<ssd:Component name="A" source="a.fmu">'
+    "{annotations}</ssd:Component>\n</ssd:Elements></ssd:System>\n"
+    "</ssd:SystemStructureDescription>\n"
+)
+_HINT = (
+    '<ssd:Annotations><ssc:Annotation type="com.opensimulationplatform">'
+    '<osp:StepSizeHint value="{}"/></ssc:Annotation></ssd:Annotations>'
+)
+_BASE = "<BaseStepSize>0.01</BaseStepSize>\n"
 _ONE_SIM = '<Simulators><Simulator name="A" source="a.fmu" stepSize="{step}"/></Simulators>\n'
 _STRUCT = "sla: x\ntime_unit: ms\nstructure: {file}\n"
 _AB_SEA = "sea: s\nprocessors: {lp1: [A], lp2: [B]}\n"
@@ -184,19 +202,24 @@ FILES: dict[str, dict[str, str]] = {
     "E124": {
         "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="-1") + "</OspSystemStructure>\n"
     },
-    "E125": {
+    # An SSP without `osp:FixedStepAlgorithm` names no master: periods are the file's.
+    "E125": {"SystemStructure.ssd": _SSD_NO_MASTER.format(annotations="")},
+    "E126": {"SystemStructure.ssd": _SSD_NO_MASTER.format(annotations=_HINT.format("1e-10"))},
+    "E127": {
         "OspSystemStructure.xml": _OSP
-        + '<Simulators><Simulator name="A" source="a.fmu"/></Simulators>\n'
+        + _BASE
+        + _ONE_SIM.format(step="0.01")
         + "</OspSystemStructure>\n"
     },
-    "E126": {
-        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="1e-10") + "</OspSystemStructure>\n"
-    },
-    "E127": {
-        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="0.01") + "</OspSystemStructure>\n"
+    "E128": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _ONE_SIM.format(step="0.01")
+        + "</OspSystemStructure>\n"
     },
     "W402": {
         "OspSystemStructure.xml": _OSP
+        + _BASE
         + _ONE_SIM.format(step="0.01")
         + '<Functions><LinearTransformation name="f" factor="2" offset="0"/></Functions>\n'
         + "</OspSystemStructure>\n"
@@ -213,6 +236,13 @@ FILES: dict[str, dict[str, str]] = {
         )
     },
     "W405": {"SystemStructure.ssd": _SSD.format(b_type="Integer", extra="")},
+    "W409": {"SystemStructure.ssd": _SSD_PLAIN},
+    "W410": {"SystemStructure.ssd": _SSD_PLAIN},
+    "W411": {
+        "SystemStructure.ssd": _SSD_NO_MASTER.format(
+            annotations='<ssd:Connectors><ssd:Connector name="v" kind="input"/></ssd:Connectors>'
+        )
+    },
 }
 TRIGGERS.update(
     {
@@ -221,8 +251,13 @@ TRIGGERS.update(
         "E122": (_STRUCT.format(file="system.ssp"), None, LoadLimits()),
         "E123": (_STRUCT.format(file="other.xml"), None, LoadLimits()),
         "E124": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
-        "E125": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
-        "E126": ("sla: x\nstructure: OspSystemStructure.xml\n", None, LoadLimits()),
+        "E125": (_STRUCT.format(file="SystemStructure.ssd"), None, LoadLimits()),
+        "E126": ("sla: x\nstructure: SystemStructure.ssd\n", None, LoadLimits()),
+        "E128": (
+            _STRUCT.format(file="OspSystemStructure.xml") + "master: ecos\nbase_step: 0.01\n",
+            None,
+            LoadLimits(),
+        ),
         "E127": (
             _STRUCT.format(file="OspSystemStructure.xml") + "models: {A: {period: 20}}\n",
             None,
@@ -246,6 +281,22 @@ TRIGGERS.update(
             LoadLimits(),
         ),
         "W405": (_STRUCT.format(file="SystemStructure.ssd"), _AB_SEA, LoadLimits()),
+        "W409": (
+            _STRUCT.format(file="SystemStructure.ssd") + "master: fmpy\nbase_step: 0.01\n",
+            _AB_SEA,
+            LoadLimits(),
+        ),
+        "W410": (
+            _STRUCT.format(file="SystemStructure.ssd") + "periods: {A: 50, B: 20}\n",
+            "sea: s\nprocessors: {lp1: {order: [A], timestep: 10},"
+            " lp2: {order: [B], timestep: 10}}\n",
+            LoadLimits(),
+        ),
+        "W411": (
+            _STRUCT.format(file="SystemStructure.ssd") + "master: fmpy\nbase_step: 0.01\n",
+            "sea: s\nprocessors: {lp1: [A]}\n",
+            LoadLimits(),
+        ),
     }
 )
 

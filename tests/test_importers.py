@@ -7,6 +7,7 @@ import io
 import subprocess
 import sys
 import zipfile
+from fractions import Fraction
 from pathlib import Path as FsPath
 
 import pytest
@@ -18,6 +19,8 @@ from sla_sea.engines.inprocess import simulate
 from sla_sea.importers import read_structure
 from sla_sea.importers.units import coarsest_unit, parse_seconds
 from sla_sea.loader import LoadLimits, load_sea, load_sea_text, load_sla, load_sla_text
+from sla_sea.loading.reporter import Reporter
+from sla_sea.masters import plan
 from sla_sea.model import Sla
 from sla_sea.semantics.readrule import read_rule
 
@@ -371,8 +374,12 @@ class TestThirdPartyConstructs:
         )
         s = read_structure(tmp_path / "OspSystemStructure.xml")
         (a,) = s.components
-        assert a.period is not None and a.period.seconds * 10_000 == 2
-        assert [w.code for w in s.warnings] == ["W406"]
+        # The reader keeps the file's words; libcosim's profile rounds (sla_sea.masters).
+        assert a.period is not None and a.period.seconds == Fraction(203, 1_000_000)
+        planned = plan(s, None, None, Reporter())
+        assert planned is not None and planned.master == "libcosim"
+        assert planned.steps[0].period.seconds * 10_000 == 2
+        assert [w.code for w in planned.warnings] == ["W406"]
 
     def test_legacy_scalar_connections_and_functions(self, tmp_path: FsPath) -> None:
         """The older `VariableConnections/ScalarConnection` form is read; functions and
@@ -458,29 +465,38 @@ class TestThirdPartyConstructs:
         assert exc.value.diagnostics[0].help == "did you mean `engine`?"
 
 
+#: Two components, `b.1` with no step size anywhere: an SSP without `osp:FixedStepAlgorithm`
+#: names no master, so each component runs at its own period and the model file gives
+#: the missing one.
 _TWO = (
-    f"<OspSystemStructure {_OSP_NS}>\n<Simulators>\n"
-    '<Simulator name="a" source="a.fmu" stepSize="0.01"/>\n'
-    '<Simulator name="b.1" source="b.fmu"/>\n</Simulators>\n<Connections>\n'
-    '<VariableConnection><Variable simulator="a" name="y"/>'
-    '<Variable simulator="b.1" name="u"/></VariableConnection>\n'
-    "</Connections></OspSystemStructure>\n"
+    '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/'
+    'SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" name="t" version="1.0">'
+    '<ssd:System name="t">\n<ssd:Elements>\n'
+    '<ssd:Component name="a" source="a.fmu"><ssd:Connectors><ssd:Connector name="y"'
+    ' kind="output"/></ssd:Connectors><ssd:Annotations><ssc:Annotation'
+    ' type="com.opensimulationplatform"><osp:StepSizeHint value="0.01"/></ssc:Annotation>'
+    "</ssd:Annotations></ssd:Component>\n"
+    '<ssd:Component name="b.1" source="b.fmu"><ssd:Connectors><ssd:Connector name="u"'
+    ' kind="input"/></ssd:Connectors></ssd:Component>\n</ssd:Elements>\n<ssd:Connections>\n'
+    '<ssd:Connection startElement="a" startConnector="y" endElement="b.1" endConnector="u"/>\n'
+    "</ssd:Connections></ssd:System></ssd:SystemStructureDescription>\n"
 )
 
 
 class TestStructureKey:
     def _load(self, tmp_path: FsPath, yaml_text: str) -> object:
-        (tmp_path / "OspSystemStructure.xml").write_text(_TWO)
+        (tmp_path / "SystemStructure.ssd").write_text(_TWO)
         (tmp_path / "model.yaml").write_text(yaml_text)
         return load_sla(tmp_path / "model.yaml")
 
     def test_model_file_fills_a_missing_period_and_extends(self, tmp_path: FsPath) -> None:
-        """`b.1` has no step size (no stepSize, no BaseStepSize, no FMU): the model file
+        """`b.1` has no step size (no hint, no base step, no FMU): the model file
         gives it, adds an output port, a new model and a dataflow; the path keeps the
         configuration's spelling, quoted."""
         sla = self._load(
             tmp_path,
-            "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\n"
+            "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n"
             "models:\n  b.1: {period: 20, offset: 5, outputs: [z]}\n"
             "  c: {period: 20, inputs: [i]}\n"
             "dataflows: ['\"b.1\".z -> c.i']\n"
@@ -497,7 +513,7 @@ class TestStructureKey:
 
     def test_missing_period_names_the_options(self, tmp_path: FsPath) -> None:
         with pytest.raises(LoadError) as exc:
-            self._load(tmp_path, "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\n")
+            self._load(tmp_path, "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n")
         (d,) = exc.value.diagnostics
         assert (d.code, d.span.line if d.span else 0) == ("E125", 4)
         assert d.help is not None and "`periods: {b.1: 10}`" in d.help
@@ -506,7 +522,7 @@ class TestStructureKey:
         with pytest.raises(LoadError) as exc:
             self._load(
                 tmp_path,
-                "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\n"
+                "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n"
                 "models: {b.1: {period: 10}, c: {period: 10, outputs: [o]}}\n"
                 "dataflows: ['c.o -> \"b.1\".u']\n",
             )
@@ -514,19 +530,19 @@ class TestStructureKey:
         assert d.code == "E206" and d.span is not None
         assert (d.span.file, d.span.line) == (str(tmp_path / "model.yaml"), 5)
         (first,) = d.secondary
-        # Line 7 of `_TWO`: its `VariableConnection`.
-        assert (first.span.file, first.span.line) == (str(tmp_path / "OspSystemStructure.xml"), 7)
+        # Line 7 of `_TWO`: its `Connection`.
+        assert (first.span.file, first.span.line) == (str(tmp_path / "SystemStructure.ssd"), 7)
 
     def test_redeclared_port_is_a_clash(self, tmp_path: FsPath) -> None:
         with pytest.raises(LoadError) as exc:
             self._load(
                 tmp_path,
-                "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\n"
+                "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n"
                 "models: {b.1: {period: 10, inputs: [u]}}\n",
             )
         (d,) = exc.value.diagnostics
         assert d.code == "E127"
-        assert d.secondary[0].span.file == str(tmp_path / "OspSystemStructure.xml")
+        assert d.secondary[0].span.file == str(tmp_path / "SystemStructure.ssd")
 
 
 def test_check_quotes_the_configuration_in_diagnostics(
@@ -535,7 +551,7 @@ def test_check_quotes_the_configuration_in_diagnostics(
     """A W403 located in the OSP-IS file is shown with its line and a caret under the
     `<VariableConnection>` start tag, as YAML diagnostics are."""
     (tmp_path / "OspSystemStructure.xml").write_text(
-        f"<OspSystemStructure {_OSP_NS}>\n<Simulators>\n"
+        f"<OspSystemStructure {_OSP_NS}><BaseStepSize>0.01</BaseStepSize>\n<Simulators>\n"
         '<Simulator name="p" source="p.fmu" stepSize="0.02"/>\n'
         '<Simulator name="c" source="c.fmu" stepSize="0.05"/>\n</Simulators>\n<Connections>\n'
         '  <VariableConnection><Variable simulator="p" name="t"/>'
@@ -626,14 +642,14 @@ def test_structure_from_a_list_of_fmus(tmp_path: FsPath) -> None:
 
 def test_periods_key_fills_missing_periods(tmp_path: FsPath) -> None:
     """`periods:` gives `b.1` its period; naming a non-component is E201 with a hint."""
-    (tmp_path / "OspSystemStructure.xml").write_text(_TWO)
+    (tmp_path / "SystemStructure.ssd").write_text(_TWO)
     (tmp_path / "model.yaml").write_text(
-        "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\nperiods: {b.1: 30}\n"
+        "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\nperiods: {b.1: 30}\n"
     )
     sla = load_sla(tmp_path / "model.yaml")
     assert [(m.name, m.period) for m in sla.models] == [("a", 10), ("b.1", 30)]
     (tmp_path / "model.yaml").write_text(
-        "sla: x\ntime_unit: ms\nstructure: OspSystemStructure.xml\nperiods: {b.2: 30}\n"
+        "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\nperiods: {b.2: 30}\n"
     )
     with pytest.raises(LoadError) as exc:
         load_sla(tmp_path / "model.yaml")

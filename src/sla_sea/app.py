@@ -17,13 +17,14 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from sla_sea.analysis.checker import CheckOptions, check
-from sla_sea.diagnostics import Diagnostic, InputError, LoadError
+from sla_sea.diagnostics import Diagnostic, InputError, Label, LoadError, Severity
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla_text, read_source
 from sla_sea.model import Sea, Sla
 from sla_sea.outcome import Outcome
 
 if TYPE_CHECKING:
     from sla_sea.allocator.config import AllocationOptions
+    from sla_sea.masters.plan import MasterChoice
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,22 +115,28 @@ def run_check(
     mappings: Sequence[str],
     options: CheckOptions | None = None,
     limits: LoadLimits | None = None,
+    master: MasterChoice | None = None,
 ) -> tuple[list[Outcome], dict[str, str]]:
     """Load and check; every input problem becomes an outcome, never an exception.
 
     Returns the outcomes (one per mapping, in order) and the texts the
     diagnostics quote. A broken model fails every mapping with its errors.
+    Without mappings, the SEA of the model's master is checked (``master``, the
+    model file's ``master:``, or the default master of its configuration).
     """
     limits = limits or LoadLimits()
     sources: dict[str, str] = {}
     read = _reader(sources, limits)
+    labels = list(mappings) or [MASTER_SEA]
     try:
         file, text = read(model)
-        sla = load_sla_text(text, file, limits=limits)
+        sla = load_sla_text(text, file, limits=limits, master=master)
     except LoadError as exc:
         sources.update(exc.sources)
-        return [Outcome(model, m, None, exc.diagnostics) for m in mappings], sources
+        return [Outcome(model, m, None, exc.diagnostics) for m in labels], sources
     sources.update(sla.sources)
+    if not mappings:
+        return [_master_outcome(model, sla, options)], sources
     outcomes: list[Outcome] = []
     for m in mappings:
         try:
@@ -140,3 +147,24 @@ def run_check(
             continue
         outcomes.append(Outcome(model, m, check(sla, sea, options=options or CheckOptions())))
     return outcomes, sources
+
+
+#: The mapping label of an outcome whose SEA is the master's, until the master is known.
+MASTER_SEA = "the master's SEA"
+
+
+def _master_outcome(model: str, sla: Sla, options: CheckOptions | None) -> Outcome:
+    """The check of the SEA that ``sla``'s master executes, or why there is none."""
+    execution = sla.execution
+    if execution is None:
+        problem = Diagnostic(
+            "E128",
+            f"no mapping file is given, and no master runs the model of `{sla.file}`",
+            Severity.ERROR,
+            Label(sla.span, "no mapping, no master") if sla.span else None,
+            help="give a mapping file, or name the master that runs the configuration"
+            " (`--master ecos`, or `master:` beside `structure:`)",
+        )
+        return Outcome(model, MASTER_SEA, None, (problem,))
+    report = check(sla, execution.sea, options=options or CheckOptions())
+    return Outcome(model, f"master {execution.label}", report)

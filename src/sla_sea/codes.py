@@ -36,6 +36,7 @@ CODES: dict[str, str] = {
     "E125": "missing-period",
     "E126": "time-not-representable",
     "E127": "structure-clash",
+    "E128": "master-cannot-run",
     # E2xx: what the document says, checked against itself and the SLA.
     "E201": "unknown-model",
     "E202": "unknown-port",
@@ -68,4 +69,7 @@ CODES: dict[str, str] = {
     "W406": "effective-step-size",
     "W407": "unconnected-input",
     "W408": "unread-output",
+    "W409": "start-value-overridden",
+    "W410": "value-from-future",
+    "W411": "master-miswires",
 }

@@ -24,6 +24,7 @@ This module is the public façade; each job lives in ``sla_sea.loading``:
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from sla_sea.diagnostics import LoadError
 from sla_sea.loading.endpoints import Graph
@@ -34,6 +35,10 @@ from sla_sea.loading.sea_file import MINIMAL_SEA, SeaLoader
 from sla_sea.loading.sla_file import MINIMAL_SLA, SlaLoader
 from sla_sea.model import Path, Sea, Sla
 from sla_sea.source import Span
+
+if TYPE_CHECKING:
+    # Only a `structure:` model loads the masters.
+    from sla_sea.masters.plan import MasterChoice
 
 __all__ = [
     "LoadLimits",
@@ -46,15 +51,24 @@ __all__ = [
 ]
 
 
-def load_sla_text(text: str, file: str = "<model>", *, limits: LoadLimits = LoadLimits()) -> Sla:
+def load_sla_text(
+    text: str,
+    file: str = "<model>",
+    *,
+    limits: LoadLimits = LoadLimits(),
+    master: MasterChoice | None = None,
+) -> Sla:
     """Read an SLA (a model file) from ``text``; spans name ``file``.
+
+    ``master`` (``sla-check --master``) overrides the model file's ``master:`` and
+    ``base_step:`` for a ``structure:`` model.
 
     Raises:
         LoadError: listing every problem found in the text.
     """
     with bulk_allocation():
         root, report = parse(text, file, limits, MINIMAL_SLA)
-        reader = SlaLoader(report, file, limits)
+        reader = SlaLoader(report, file, limits, master)
         sla = reader.load(root)
     if sla is None or report.diagnostics:
         raise LoadError(report.diagnostics, reader.sources)
@@ -91,14 +105,19 @@ def read_source(
     return read_file(path, limits)
 
 
-def load_sla(path: str | os.PathLike[str], *, limits: LoadLimits = LoadLimits()) -> Sla:
+def load_sla(
+    path: str | os.PathLike[str],
+    *,
+    limits: LoadLimits = LoadLimits(),
+    master: MasterChoice | None = None,
+) -> Sla:
     """Read the SLA in the model file at ``path`` (named in spans exactly as given).
 
     Raises:
         LoadError: the file cannot be read, or lists every problem found in it.
     """
     file, text = read_file(path, limits)
-    return load_sla_text(text, file, limits=limits)
+    return load_sla_text(text, file, limits=limits, master=master)
 
 
 def load_sea(path: str | os.PathLike[str], sla: Sla, *, limits: LoadLimits = LoadLimits()) -> Sea:

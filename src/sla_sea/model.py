@@ -212,6 +212,12 @@ class Sla:
     warnings: tuple[Diagnostic, ...] = field(default=(), compare=False)
     #: Texts of the imported configuration files, by name, for diagnostics' snippets.
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+    #: Models that step as FMUs (from a ``structure:``): their outputs after a step
+    #: are the state at the step's end, so reads also have an age in value time.
+    fmus: frozenset[str] = field(default=frozenset(), compare=False)
+    #: The SEA the configuration's co-simulation master executes (``structure:`` with
+    #: a master): checked when no mapping is given.
+    execution: Execution | None = field(default=None, compare=False)
     _by_name: Mapping[str, Model] = field(init=False, repr=False, compare=False)
     _feeding: Mapping[tuple[str, str], Dataflow] = field(init=False, repr=False, compare=False)
     _into: Mapping[str, tuple[Dataflow, ...]] = field(init=False, repr=False, compare=False)
@@ -357,6 +363,16 @@ class Sea:
             if p.name == name:
                 return p
         raise KeyError(name)
+
+
+@dataclass(frozen=True, slots=True)
+class Execution:
+    """What a co-simulation master (libcosim, Ecos, FMPy) executes for an imported SLA."""
+
+    master: str
+    sea: Sea
+    #: For summaries: ``ecos``, ``libcosim (the default for OSP-IS)``.
+    label: str
 
 
 def default_timestep(periods_and_offsets: tuple[int, ...]) -> int:

@@ -18,6 +18,7 @@ from sla_sea.analysis.coincidence import (
 )
 from sla_sea.analysis.exchange import exchange_warnings
 from sla_sea.analysis.explain import explain
+from sla_sea.analysis.future import future_warnings
 from sla_sea.analysis.graph import GraphIndex, graph_index
 from sla_sea.analysis.hints import MoveVetter
 from sla_sea.analysis.latency import PathLatency, dataflow_latency, path_latency, scan_path
@@ -108,12 +109,14 @@ def check(
         if opts.verify_help
         else None
     )
-    # The importer already warned (W404) about a configuration's unconnected inputs.
-    imported = {d.span for d in sla.warnings if d.code == "W404"}
+    # The importer (W404) or the master's profile (W411) already warned about a
+    # configuration's unconnected inputs.
+    imported = {d.span for d in sla.warnings if d.code in ("W404", "W411")}
     diagnostics = [
         *limits,
         *sla.warnings,
         *exchange_warnings(sla, sea),
+        *future_warnings(sla, sea),
         *(d for d in port_warnings(sla) if d.code != "W407" or d.span not in imported),
     ]
     for r in results:

@@ -128,6 +128,12 @@ def dataflow_to_dict(d: DataflowLatency) -> dict[str, Any]:
         "placement": d.rule.placement.value,
         "steady_from": d.steady_from,
         "warmup_instances": d.warmup_instances,
+        # FMU producers only: the age from the end of the producer's step.
+        **(
+            {"value_age": {"min": d.value_age[0], "max": d.value_age[1]}}
+            if d.value_age is not None
+            else {}
+        ),
     }
 
 

@@ -19,6 +19,7 @@ from sla_sea.semantics.chain import (
     scan,
 )
 from sla_sea.semantics.readrule import ReadRule, read_rule
+from sla_sea.semantics.valuetime import value_age_range
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,6 +34,9 @@ class DataflowLatency:
     steady_from: int
     #: Consumer instances that read the initial value.
     warmup_instances: int
+    #: For an FMU producer, (min, max) of the age in value time: latency minus the
+    #: producer's step (``semantics.valuetime``); negative reads come from the future.
+    value_age: tuple[int, int] | None = None
 
     def __repr__(self) -> str:
         return f"<DataflowLatency {self.dataflow.label}: {self.min}..{self.max}>"
@@ -68,6 +72,7 @@ def dataflow_latency(sla: Sla, sea: Sea, dataflow: Dataflow) -> DataflowLatency:
         max=rule.latency_max,
         steady_from=steady,
         warmup_instances=(steady - cons.offset) // cons.period,
+        value_age=value_age_range(rule) if dataflow.producer in sla.fmus else None,
     )
 
 

@@ -7,12 +7,13 @@ import os
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sla_sea.analysis.checker import CheckOptions
 from sla_sea.analysis.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.app import run_check
 from sla_sea.cli.chains import add_option as chains_option
+from sla_sea.cli.options import MASTER_CHOICES, base_step
 from sla_sea.loader import LoadLimits
 from sla_sea.outcome import EXIT_USAGE, Outcome, outcome_code
 from sla_sea.render import FORMATS as RENDERERS
@@ -20,6 +21,9 @@ from sla_sea.render import renderer
 from sla_sea.render.protocol import RenderOptions
 from sla_sea.render.text import Style, render_diagnostics, summaries
 from sla_sea.semantics.chain import DEFAULT_MAX_INSTANCES
+
+if TYPE_CHECKING:
+    from sla_sea.masters.plan import MasterChoice
 
 FORMATS = ("auto", *RENDERERS)
 
@@ -50,7 +54,24 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
         ),
     )
     p.add_argument("model", help="the SLA file (model.yaml)")
-    p.add_argument("mappings", nargs="+", metavar="mapping", help="SEA file(s) (mapping.yaml)")
+    p.add_argument(
+        "mappings",
+        nargs="*",
+        metavar="mapping",
+        help="SEA file(s) (mapping.yaml); none: the SEA of the model's master (structure: only)",
+    )
+    p.add_argument(
+        "--master",
+        choices=MASTER_CHOICES,
+        help="for a structure: model, the master that runs its configuration: its periods"
+        " (and, without a mapping, its SEA) are checked; overrides the file's master:",
+    )
+    p.add_argument(
+        "--base-step",
+        type=base_step,
+        metavar="SECONDS",
+        help="that master's base step (0.01, or 10ms; FMPy: its step_size); overrides base_step:",
+    )
     p.add_argument(
         "--format",
         "-f",
@@ -134,6 +155,22 @@ def render(
         return renderer(fmt)(outcomes, sources, options)
 
 
+def _master(args: argparse.Namespace) -> MasterChoice | None:
+    """``--master`` and ``--base-step`` as the loader takes them (None: the file's choice)."""
+    if args.master is None and args.base_step is None:
+        return None
+    # Only with the options: `sla-check` alone loads no master.
+    from sla_sea.masters.basestep import parse_base_step  # noqa: PLC0415
+    from sla_sea.masters.plan import BaseStep, MasterChoice  # noqa: PLC0415
+
+    base = None
+    if args.base_step is not None:
+        seconds = parse_base_step(args.base_step)
+        assert seconds is not None  # the option's type refused anything else
+        base = BaseStep(seconds, None, f"`--base-step {args.base_step}`")
+    return MasterChoice(args.master, base)
+
+
 def run(args: argparse.Namespace) -> int:
     options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
     limits = LoadLimits(
@@ -141,7 +178,9 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.chains is not None:
         from sla_sea.cli import chains  # noqa: PLC0415 - only with --chains
-    outcomes, sources = run_check(args.model, list(args.mappings), options, limits)
+    outcomes, sources = run_check(
+        args.model, list(args.mappings), options, limits, master=_master(args)
+    )
     fmt = args.format
     if fmt == "auto":
         fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"

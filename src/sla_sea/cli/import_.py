@@ -1,8 +1,11 @@
-"""``sla import CONFIG -o model.yaml [--mapping-out mapping.yaml]``.
+"""``sla import CONFIG -o model.yaml [--mapping-out mapping.yaml] [--master M [--base-step S]]``.
 
 Writes an explicit model file from an SSP, OSP-IS or FMU configuration and,
-with ``--mapping-out``, the SEA its tool executes (for OSP-IS: libcosim's
-fixed-step algorithm, ``exchange: common-steps``).
+with ``--mapping-out``, the SEA that the configuration's master executes:
+``--master libcosim | ecos | fmpy`` (default: libcosim for OSP-IS and SSP with
+``osp:FixedStepAlgorithm``; for other files, one processor per component at
+its period). Each model gets that master's effective period; every change the
+master makes to what the file asks is a located warning on stderr.
 """
 
 from __future__ import annotations
@@ -10,12 +13,18 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from dataclasses import replace
 from pathlib import Path as FsPath
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from sla_sea.diagnostics import LoadError, Severity
+from sla_sea.cli.options import MASTER_CHOICES, base_step
+from sla_sea.diagnostics import Diagnostic, LoadError, Severity
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
+
+if TYPE_CHECKING:
+    from sla_sea.importers.structure import Structure
+    from sla_sea.masters.plan import Plan
 
 
 def add_parser(sub: Any) -> None:
@@ -25,13 +34,26 @@ def add_parser(sub: Any) -> None:
         description=(
             "Read CONFIG (.ssp, .ssd, OspSystemStructure.xml or .fmu) and write an explicit "
             "model file, one commented model per component and dataflow per connection; "
-            "with --mapping-out, also the SEA that the configuration's tool executes."
+            "with --mapping-out, also the SEA that the configuration's master executes."
         ),
     )
     p.add_argument("config", help="the configuration file")
     p.add_argument("-o", "--output", required=True, help="the model file to write")
     p.add_argument("--mapping-out", help="the mapping file to write")
     p.add_argument("--name", help="the SLA's name (default: the configuration's file stem)")
+    p.add_argument(
+        "--master",
+        choices=MASTER_CHOICES,
+        help="the co-simulation master that runs CONFIG (default: libcosim for OSP-IS and for"
+        " SSP with osp:FixedStepAlgorithm; none for other files)",
+    )
+    p.add_argument(
+        "--base-step",
+        type=base_step,
+        metavar="SECONDS",
+        help="the master's base step, as its command line takes it (0.01) or with a unit"
+        " (10ms); for FMPy its one step_size",
+    )
     p.add_argument("--verbose", action="store_true", help="list what the reader ignored")
 
 
@@ -40,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
     from sla_sea.importers import read_structure  # noqa: PLC0415
     from sla_sea.importers.to_sla import choose_unit, timings  # noqa: PLC0415
     from sla_sea.importers.yaml_out import mapping_yaml, model_yaml  # noqa: PLC0415
+    from sla_sea.masters.plan import merged  # noqa: PLC0415
     from sla_sea.render.text import render_diagnostics  # noqa: PLC0415
 
     report = Reporter()
@@ -48,30 +71,93 @@ def run(args: argparse.Namespace) -> int:
     except LoadError as exc:
         sys.stderr.write(render_diagnostics(exc.diagnostics, exc.sources) + "\n")
         return 2 if any(d.severity is Severity.ERROR for d in exc.diagnostics) else 0
-    unit = choose_unit(structure, report)
-    timed = timings(structure, unit, {}, report) if unit else {}
+    plan = _plan(args, structure, report)
+    applied = plan.applied(structure) if plan else structure
+    unit = None if report.diagnostics else choose_unit(applied, report, _steps(plan))
+    timed = timings(applied, unit, {}, report) if unit else {}
+    if unit and plan:
+        plan.sea(unit, report)  # E126 if the base step is no whole number of `unit`
     if report.diagnostics or unit is None:
         sys.stderr.write(render_diagnostics(report.diagnostics, structure.sources) + "\n")
         return 2
-    if structure.warnings:
-        sys.stderr.write(render_diagnostics(structure.warnings, structure.sources) + "\n")
+    name = args.name or _ident(FsPath(args.config).stem)
+    warnings = list(merged(structure, plan) if plan else structure.warnings)
+    if plan:
+        warnings += _future(applied, unit, timed, name, plan)
+    if warnings:
+        sys.stderr.write(render_diagnostics(warnings, structure.sources) + "\n")
     if args.verbose:
         for item in structure.ignored:
             sys.stderr.write(f"ignored: {item}\n")
-    name = args.name or _ident(FsPath(args.config).stem)
     try:
-        write_atomic(args.output, model_yaml(structure, unit, timed, name))
+        write_atomic(args.output, model_yaml(applied, unit, timed, name, plan))
         if args.mapping_out:
-            write_atomic(args.mapping_out, mapping_yaml(structure, timed, name))
+            write_atomic(args.mapping_out, mapping_yaml(applied, timed, name, plan, unit))
     except AtomicWriteError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
     written = [args.output, *([args.mapping_out] if args.mapping_out else [])]
     sys.stdout.write(
         f"imported {len(structure.components)} models and {len(structure.connections)}"
-        f" dataflows from {os.fspath(args.config)} into {', '.join(written)}\n"
+        f" dataflows from {os.fspath(args.config)} into {', '.join(written)}"
+        f" ({_master_words(plan)})\n"
     )
     return 0
+
+
+def _plan(args: argparse.Namespace, structure: Structure, report: Reporter) -> Plan | None:
+    from sla_sea.masters import plan  # noqa: PLC0415
+    from sla_sea.masters.basestep import parse_base_step  # noqa: PLC0415
+    from sla_sea.masters.plan import BaseStep  # noqa: PLC0415
+
+    base = None
+    if args.base_step is not None:
+        seconds = parse_base_step(args.base_step)
+        assert seconds is not None  # the option's type refused anything else
+        base = BaseStep(seconds, None, f"`--base-step {args.base_step}`")
+    chosen = plan(structure, args.master, base, report)
+    if chosen is None and base is not None and not report.diagnostics:
+        report.error(
+            "E128",
+            "`--base-step` is a master's, and no master runs this file by default",
+            structure.components[0].span if structure.components else _point(structure),
+            "no master",
+            help="name the master: `--master libcosim`, `--master ecos` or `--master fmpy`",
+        )
+    return chosen
+
+
+def _point(structure: Structure) -> Any:
+    from sla_sea.source import Span  # noqa: PLC0415
+
+    return Span.point(structure.file)
+
+
+def _steps(plan: Plan | None) -> tuple[Any, ...]:
+    return plan.timesteps() if plan else ()
+
+
+def _master_words(plan: Plan | None) -> str:
+    if plan is None:
+        return "no master: one processor per component at its period; --master names one"
+    from sla_sea.importers.units import show  # noqa: PLC0415
+
+    return f"master: {plan.label}, base step {show(plan.base)}"
+
+
+def _future(
+    structure: Structure, unit: str, timed: Any, name: str, plan: Plan
+) -> list[Diagnostic]:
+    """W410 for the reads of the master's SEA that come from the consumer's future."""
+    from sla_sea.analysis.future import future_warnings  # noqa: PLC0415
+    from sla_sea.importers.to_sla import dataflows, models  # noqa: PLC0415
+    from sla_sea.model import Sla  # noqa: PLC0415
+
+    imported = [plan.with_initial(m) for m in models(structure, timed)]
+    sla = Sla(name, unit, tuple(imported), tuple(dataflows(structure)))
+    sla = replace(sla, fmus=frozenset(m.name for m in imported))
+    sea = plan.sea(unit, Reporter())
+    return future_warnings(sla, sea) if sea is not None else []
 
 
 def _ident(stem: str) -> str:

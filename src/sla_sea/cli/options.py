@@ -12,6 +12,10 @@ import argparse
 import math
 from collections.abc import Callable
 
+#: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
+#: the options loads no importer (a test keeps the two equal).
+MASTER_CHOICES = ("libcosim", "ecos", "fmpy")
+
 
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:
     return argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
@@ -85,4 +89,14 @@ def host_port(text: str) -> str:
     host, sep, port = text.rpartition(":")
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
         raise _fail("HOST:PORT with a port from 1 to 65535", text)
+    return text
+
+
+def base_step(text: str) -> str:
+    """A master's base step: seconds (``0.01``) or with a unit (``10ms``); kept as written."""
+    # Imported only when the option is given: `sla-check` without it loads no master.
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
+
+    if parse_base_step(text) is None:
+        raise _fail(EXPECTED, text)
     return text

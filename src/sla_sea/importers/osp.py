@@ -19,7 +19,6 @@ from sla_sea.importers.checks import Builder, End, time_value, unknown_construct
 from sla_sea.importers.fmu import read_fmu
 from sla_sea.importers.ospgroups import Group, pair, read_groups
 from sla_sea.importers.structure import Component, Connector, Structure, Timing
-from sla_sea.importers.units import show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
@@ -106,9 +105,8 @@ def _simulator(
     period: Timing | None = base
     step = sim.get("stepSize")
     if step is not None:
+        # As written: libcosim's rounding to base steps is its profile's (sla_sea.masters).
         period = time_value(step, sim.span, f"`stepSize` of `{name}`", "OSP `stepSize`", b.report)
-        if period is not None and base is not None and period.seconds % base.seconds:
-            period = _effective(name, period, base, b)
     source = sim.get("source")
     connectors: tuple[Connector, ...] = ()
     fmu_period = offset = None
@@ -234,20 +232,3 @@ def _group_connection(
     for va, vb in pairs:
         b.connect(End(sa, va, ends[0].span), End(sb, vb, ends[1].span), conn.span, directed=False)
 
-
-def _effective(name: str, step: Timing, base: Timing, b: Builder) -> Timing:
-    """libcosim's rounding: a simulator steps every max(1, floor(stepSize / base)) base steps."""
-    factor = max(1, step.seconds // base.seconds)
-    effective = Timing(factor * base.seconds, step.span, "OSP `stepSize`, as libcosim rounds it")
-    b.warnings.append(
-        warning(
-            "W406",
-            f"`stepSize` of `{name}` ({show(step.seconds)}) is not a multiple of `BaseStepSize`"
-            f" ({show(base.seconds)}): libcosim steps it every {show(effective.seconds)}, and"
-            " so does the SLA",
-            step.span,
-            "rounded down",
-            "write a multiple of `BaseStepSize`",
-        )
-    )
-    return effective

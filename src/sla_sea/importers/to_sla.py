@@ -9,13 +9,13 @@ configuration is refused: the gate would check a system the tool does not run.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
 
 from sla_sea.diagnostics import Label
-from sla_sea.importers.structure import Component, Structure
+from sla_sea.importers.structure import Component, Structure, Timing
 from sla_sea.importers.units import coarsest_unit, show, to_ticks
 from sla_sea.loading.reporter import Reporter
 from sla_sea.model import Dataflow, Model, Port
@@ -32,9 +32,12 @@ class Timed:
     span: Span
 
 
-def choose_unit(structure: Structure, report: Reporter) -> str | None:
-    """The coarsest unit holding every configuration time exactly (E126 if none down to ns)."""
-    times: list[tuple[Fraction, Span]] = []
+def choose_unit(
+    structure: Structure, report: Reporter, extra: Iterable[Timing] = ()
+) -> str | None:
+    """The coarsest unit holding every configuration time exactly (E126 if none down to ns);
+    ``extra``: other times it must hold (a master's base step)."""
+    times: list[tuple[Fraction, Span]] = [(t.seconds, t.span) for t in extra]
     for c in structure.components:
         for t in (c.period, c.fmu_period, c.offset):
             if t is not None:

@@ -23,6 +23,7 @@ from sla_sea.loading.yamlnodes import YMap, YNode, YScalar
 from sla_sea.model import (
     TIME_UNITS,
     Constraint,
+    Execution,
     Sla,
 )
 
@@ -52,6 +53,8 @@ _SLA_KEYS: Final = (
     "constraints",
     "structure",
     "periods",
+    "master",
+    "base_step",
 )
 MINIMAL_SLA: Final = ("sla: example", "time_unit: ms", "models: {A: {period: 10}}")
 
@@ -84,20 +87,19 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
             from sla_sea.loading.structure_key import read_key  # noqa: PLC0415
 
             self.imported = read_key(
-                self, structure_node, models_node, self.limits, fields.get("periods")
+                self,
+                structure_node,
+                models_node,
+                self.limits,
+                fields.get("periods"),
+                master_nodes=(fields.get("master"), fields.get("base_step")),
             )
             if self.imported is None and self.report.count:
                 # Without the configuration every reference to its models would be
                 # reported again: its own errors say what is wrong.
                 return None
-        if structure_node is None and "periods" in fields:
-            self.report.error(
-                "E103",
-                "`periods` gives periods to imported models: it needs a `structure:` key",
-                fields.keys["periods"].span,
-                "no configuration imported",
-                help="give each model its `period` under `models:`",
-            )
+        if structure_node is None:
+            self._without_structure(fields, root)
         if models_node is not None:
             self._models(models_node, fields.keys["models"].span)
         dataflows_node = fields.get("dataflows")
@@ -110,11 +112,19 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
         if self.report.count or name is None or self.unit is None:
             return None
         imported = self.imported
+        execution = None
+        if imported is not None and imported.plan is not None:
+            sea = imported.plan.sea(self.unit, self.report)
+            if sea is None:
+                return None
+            execution = Execution(imported.plan.master, sea, imported.plan.label)
         return Sla(
             name=name,
             time_unit=self.unit,
             models=(*imported.models.values(), *self.models) if imported else tuple(self.models),
             warnings=imported.structure.warnings if imported else (),
+            fmus=frozenset(imported.models) if imported else frozenset(),
+            execution=execution,
             sources=self.sources,
             dataflows=tuple(self.dataflows),
             constraints=constraints,
@@ -122,6 +132,34 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
             file=self.file,
             span=fields.values["sla"].span,
         )
+
+    def _without_structure(self, fields: Fields, root: YMap) -> None:
+        """``periods``, ``master``, ``base_step`` (and ``--master``) need a configuration."""
+        for key, what in (
+            ("periods", "gives periods to imported models"),
+            ("master", "names the master that runs an imported configuration"),
+            ("base_step", "gives that master's base step"),
+        ):
+            if key in fields:
+                self.report.error(
+                    "E103",
+                    f"`{key}` {what}: it needs a `structure:` key",
+                    fields.keys[key].span,
+                    "no configuration imported",
+                    help="give each model its `period` under `models:`"
+                    if key == "periods"
+                    else "import the configuration with `structure:`, or remove the key",
+                )
+        if self.master is not None:
+            self.report.error(
+                "E128",
+                "`--master` predicts the master of an imported configuration, and this model"
+                " file has no `structure:` key",
+                point(root.span),
+                "no configuration imported",
+                help="check a model file that names its configuration (`structure: system.ssp`),"
+                " or drop `--master` and give a mapping file",
+            )
 
     @staticmethod
     def _opt(fields: Fields, key: str, read: Callable[[YNode], str | None]) -> str | None:

@@ -21,6 +21,7 @@ from sla_sea.model import (
 if TYPE_CHECKING:
     # A model file without `structure:` loads no importer.
     from sla_sea.importers.structure import Structure
+    from sla_sea.masters.plan import MasterChoice, Plan
 
 
 @dataclass(slots=True)
@@ -30,15 +31,25 @@ class Imported:
     structure: Structure
     models: dict[str, Model] = field(default_factory=dict)
     names: set[str] = field(default_factory=set)
+    #: What the configuration's master executes, if a master applies.
+    plan: Plan | None = None
 
 
 class SlaReader(Reader):
     """What the model file's sections read into: models, the graph, dataflows."""
 
-    def __init__(self, report: Reporter, file: str, limits: LoadLimits = LoadLimits()) -> None:
+    def __init__(
+        self,
+        report: Reporter,
+        file: str,
+        limits: LoadLimits = LoadLimits(),
+        master: MasterChoice | None = None,
+    ) -> None:
         super().__init__(report, None)
         self.file = file
         self.limits = limits
+        #: ``sla-check --master``: the master (and base step) that overrides the file's.
+        self.master = master
         #: Models and dataflows from the `structure:` configuration, if any.
         self.imported: Imported | None = None
         #: Texts of the configuration files read, for snippets.

@@ -20,6 +20,7 @@ from sla_sea.importers import Structure, read_fmus, read_structure
 from sla_sea.importers.to_sla import choose_unit, dataflows, models, timings
 from sla_sea.loading.endpoints import ModelInfo
 from sla_sea.loading.files import LoadLimits
+from sla_sea.loading.master_key import master_plan
 from sla_sea.loading.sla_reader import Imported
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq
@@ -52,8 +53,14 @@ def read_key(
     models_node: YNode | None,
     limits: LoadLimits,
     periods_node: YNode | None = None,
+    *,
+    master_nodes: tuple[YNode | None, YNode | None] = (None, None),
 ) -> Imported | None:
-    """Import the configuration; set the loader's unit and register its models and dataflows."""
+    """Import the configuration; set the loader's unit and register its models and dataflows.
+
+    ``master_nodes``: the model file's ``master:`` and ``base_step:`` (the loader's
+    ``--master`` choice overrides them): the master whose execution gives the periods.
+    """
     files = _paths(loader, node)
     if not files:
         return None
@@ -67,8 +74,12 @@ def read_key(
         loader.sources.update(exc.sources)
         return None
     loader.sources.update(structure.sources)
+    planned = master_plan(loader, structure, *master_nodes)
+    if planned is None:
+        return None
+    structure, plan = planned
     if loader.unit is None:
-        loader.unit = choose_unit(structure, loader.report)
+        loader.unit = choose_unit(structure, loader.report, plan.timesteps() if plan else ())
         if loader.unit is None:
             return None
     written = _written_periods(loader, structure, models_node)
@@ -77,8 +88,9 @@ def read_key(
     timed = timings(structure, loader.unit, written, loader.report)
     if len(timed) != len(structure.components):
         return None
-    imported = Imported(structure)
+    imported = Imported(structure, plan=plan)
     for m in models(structure, timed):
+        m = plan.with_initial(m) if plan else m  # noqa: PLW2901 - the master's initial values
         imported.models[m.name] = m
         imported.names.add(m.name)
         imported.names.update(p.name for p in (*m.inputs, *m.outputs))

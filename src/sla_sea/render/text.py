@@ -155,10 +155,15 @@ def render_text(
     out.append("")
     out.append(style.bold("dataflow latencies"))
     drows = [["dataflow", "min", "max", "placement", "steady from"]]
+    # FMU configurations: also the age from the end of the producer's step (< 0: future).
+    valued = any(d.value_age is not None for d in report.dataflows)
+    if valued:
+        drows[0].append("value age")
     for d in report.dataflows:
-        drows.append(
-            [d.dataflow.label, str(d.min), str(d.max), d.rule.placement.value, str(d.steady_from)]
-        )
+        row = [d.dataflow.label, str(d.min), str(d.max), d.rule.placement.value, str(d.steady_from)]
+        if valued:
+            row.append(f"{d.value_age[0]}..{d.value_age[1]}" if d.value_age else "-")
+        drows.append(row)
     out.extend(_table(drows))
     if report.paths:
         out.append("")

@@ -1,6 +1,8 @@
 """The semantic kernel: what the SLA/SEA semantics says, written once.
 
 - :mod:`.readrule`: which producer instance a consumer instance reads;
+- :mod:`.valuetime`: a read's age in value time (FMU outputs are the state at
+  the end of their step), and the reads that come from the consumer's future;
 - :mod:`.clock`: hyperperiod, base step, the instants of a window;
 - :mod:`.chain`: a path's composition of reads, its warm-up and window, and
   the one scan of a window that every analysis runs.
