@@ -1,0 +1,239 @@
+"""Each master profile against the real master, read for read: Ecos, FMPy, libcosim on SSP.
+
+Random multi-rate systems of stamp FMUs (:mod:`tests.master_cosim`), seeded, are
+written as SSP files, imported with ``sla import --master X`` (and, for every
+fifth, through ``structure:`` with ``master:``, which must give the same
+periods and SEA), and run by the master itself. Every read the master made
+(consumer, input, step start), followed along forwarded stamps, must be the
+read that ``read_rule`` predicts under the imported SEA, with the imported
+initial values. The default run takes the first 50 systems of each sequence;
+``-m deep`` (CI) the first 200 (``SLA_MASTER_SYSTEMS`` sets it).
+
+- Ecos (ecospy 0.7.2, in process): hints 5..140 ms, some not multiples of the base
+  step and some (70, 140 ms on 10 ms) that Ecos rounds up in floating point, bases
+  of 5 and 10 ms, an ``osp:FixedStepAlgorithm`` it ignores;
+- FMPy (``simulate_ssp``): hints it ignores, one step of 10 or 20 ms, inputs at 0.0;
+- libcosim (libcosimpy 0.0.6, its SSP loader): the default master of an SSP with
+  ``osp:FixedStepAlgorithm``, hints rounded down to base steps.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import random
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("fmpy")
+
+from sla_sea.cli import main as cli_main
+from sla_sea.loader import load_sea, load_sla
+from tests.master_cosim import (
+    HintSystem,
+    Reads,
+    differences,
+    ecos_unavailable,
+    predict,
+    random_hint_system,
+    run_ecos,
+    run_fmpy,
+    run_libcosim_ssp,
+    seen_within,
+    write_ssp,
+)
+
+SEED = 20260122
+QUICK_SYSTEMS = 50
+SYSTEMS = int(os.environ.get("SLA_MASTER_SYSTEMS", "200"))
+
+#: Hints (ms) the random systems draw from: multiples of the bases, others, none.
+ECOS_HINTS = (5, 10, 15, 20, 25, 30, 35, 40, 50, 60, 70, 140, None)
+LIBCOSIM_HINTS = (5, 10, 15, 20, 25, 30, 40, 50, 60, 70, None)
+FMPY_HINTS = (10, 20, 30, 50, None)
+
+
+def sla_import(ssp: Path, folder: Path, *options: str) -> tuple[Any, Any]:
+    """``sla import SSP -o model.yaml --mapping-out mapping.yaml OPTIONS``, both loaded."""
+    model, mapping = folder / "model.yaml", folder / "mapping.yaml"
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = cli_main(["import", str(ssp), "-o", str(model), "--mapping-out", str(mapping), *options])
+    assert code == 0, err.getvalue()
+    sla = load_sla(str(model))
+    assert sla.time_unit == "ms"
+    return sla, load_sea(str(mapping), sla)
+
+
+def structure_route(ssp: Path, folder: Path, keys: str) -> tuple[Any, Any]:
+    """The same configuration through ``structure:`` and the master's keys: its SLA and SEA."""
+    (folder / "structure.yaml").write_text(
+        f"sla: stamps\ntime_unit: ms\nstructure: {ssp.name}\n{keys}"
+    )
+    sla = load_sla(str(folder / "structure.yaml"))
+    assert sla.execution is not None
+    return sla, sla.execution.sea
+
+
+def _compare(
+    count: int,
+    tmp_path: Path,
+    fmus: dict[int, Path],
+    draw: Callable[[random.Random], tuple[HintSystem, int, list[str], str]],
+    run: Callable[[HintSystem, Path, Path, int, Path], Reads],
+    duration: int,
+    master: str,
+) -> tuple[int, int]:
+    """``count`` systems from ``draw``; returns (reads compared, systems the
+    alternative rule gets wrong is the caller's)."""
+    rng = random.Random(SEED)
+    reads = 0
+    for i in range(count):
+        system, base, options, keys = draw(rng)
+        folder = tmp_path / f"s{i}"
+        tree, ssp = write_ssp(system, folder, fmus)
+        sla, sea = sla_import(ssp, folder, *options)
+        expected = predict(system, sla, sea, duration)
+        if i % 5 == 0:
+            route = structure_route(ssp, folder, keys)
+            assert predict(system, *route, duration) == expected, f"system {i}: routes differ"
+        seen = seen_within(run(system, tree, ssp, base, folder / "tmp"), sla, duration)
+        assert differences(expected, seen, master) == [], f"system {i}: {system}"
+        reads += len(seen)
+    return reads, count
+
+
+# --- Ecos --------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def ecos() -> None:
+    reason = ecos_unavailable()
+    if reason is not None:
+        pytest.skip(reason)
+
+
+def _ecos_system(rng: random.Random) -> tuple[HintSystem, int, list[str], str]:
+    base = rng.choice((5, 10))
+    # The file's own base step, which Ecos ignores (it runs at the one it is given).
+    system = random_hint_system(rng, ECOS_HINTS, base=rng.choice((None, 1, 20)))
+    return system, base, ["--master", "ecos", "--base-step", f"{base}ms"], (
+        f"master: ecos\nbase_step: {base / 1000}\n"
+    )
+
+
+def _run_ecos(system: HintSystem, tree: Path, ssp: Path, base: int, tmp: Path) -> Reads:
+    return run_ecos(ssp, system, base, ECOS_DURATION, tmp)
+
+
+ECOS_DURATION = 600
+
+
+@pytest.mark.usefixtures("ecos")
+class TestEcos:
+    def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """50 random systems: Ecos's every read is the profile's."""
+        reads, _ = _compare(
+            QUICK_SYSTEMS, tmp_path, stamp_fmus, _ecos_system, _run_ecos, ECOS_DURATION, "Ecos"
+        )
+        assert reads > 50 * QUICK_SYSTEMS
+
+    @pytest.mark.deep
+    def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """The first SYSTEMS of the same sequence (the figures of docs/fmi.md)."""
+        reads, _ = _compare(
+            SYSTEMS, tmp_path, stamp_fmus, _ecos_system, _run_ecos, ECOS_DURATION, "Ecos"
+        )
+        print(f"\nEcos: {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+
+    def test_the_libcosim_rule_is_refuted(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """The comparison discriminates: libcosim's SEA of the same file mispredicts Ecos."""
+        rng = random.Random(SEED)
+        wrong = 0
+        for i in range(20):
+            system, base, options, _ = _ecos_system(rng)
+            system = HintSystem(system.hints, system.connections, base=base)
+            folder = tmp_path / f"s{i}"
+            tree, ssp = write_ssp(system, folder, stamp_fmus)
+            sla, sea = sla_import(ssp, folder, "--master", "libcosim")
+            seen = seen_within(_run_ecos(system, tree, ssp, base, folder / "tmp"), sla, 600)
+            wrong += predict(system, sla, sea, 600) != seen
+        assert wrong >= 10
+
+
+# --- FMPy --------------------------------------------------------------------------------
+
+FMPY_DURATION = 300
+
+
+def _fmpy_system(rng: random.Random) -> tuple[HintSystem, int, list[str], str]:
+    step = rng.choice((10, 20))
+    system = random_hint_system(rng, FMPY_HINTS, base=rng.choice((None, 5)))
+    return system, step, ["--master", "fmpy", "--base-step", str(step / 1000)], (
+        f"master: fmpy\nbase_step: {step}ms\n"
+    )
+
+
+def _run_fmpy(system: HintSystem, tree: Path, ssp: Path, step: int, tmp: Path) -> Reads:
+    return run_fmpy(ssp, system, step, FMPY_DURATION)
+
+
+class TestFmpy:
+    def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """50 random systems: FMPy's every read is the profile's, 0.0 at t = 0 included."""
+        reads, _ = _compare(
+            QUICK_SYSTEMS, tmp_path, stamp_fmus, _fmpy_system, _run_fmpy, FMPY_DURATION, "FMPy"
+        )
+        assert reads > 20 * QUICK_SYSTEMS
+
+    @pytest.mark.deep
+    def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        reads, _ = _compare(
+            SYSTEMS, tmp_path, stamp_fmus, _fmpy_system, _run_fmpy, FMPY_DURATION, "FMPy"
+        )
+        print(f"\nFMPy: {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+
+
+# --- libcosim on SSP ---------------------------------------------------------------------
+
+LIBCOSIM_DURATION = 600
+
+
+def _libcosim_system(rng: random.Random) -> tuple[HintSystem, int, list[str], str]:
+    base = rng.choice((5, 10))
+    system = random_hint_system(rng, LIBCOSIM_HINTS, base=base)
+    return system, base, [], ""  # the default master of an SSP with osp:FixedStepAlgorithm
+
+
+def _run_libcosim(system: HintSystem, tree: Path, ssp: Path, base: int, tmp: Path) -> Reads:
+    return run_libcosim_ssp(tree, system, base, LIBCOSIM_DURATION)
+
+
+class TestLibcosimSsp:
+    @pytest.fixture(autouse=True)
+    def _libcosim(self) -> None:
+        pytest.importorskip("libcosimpy")
+
+    def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """50 random SSP systems: libcosim's SSP loader reads what the default profile says."""
+        reads, _ = _compare(
+            QUICK_SYSTEMS,
+            tmp_path,
+            stamp_fmus,
+            _libcosim_system,
+            _run_libcosim,
+            LIBCOSIM_DURATION,
+            "libcosim",
+        )
+        assert reads > 50 * QUICK_SYSTEMS
+
+    @pytest.mark.deep
+    def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        reads, _ = _compare(
+            SYSTEMS, tmp_path, stamp_fmus, _libcosim_system, _run_libcosim, LIBCOSIM_DURATION, "libcosim"
+        )
+        print(f"\nlibcosim (SSP): {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
