@@ -33,6 +33,7 @@ pytest.importorskip("fmpy")
 
 from sla_sea.cli import main as cli_main
 from sla_sea.loader import load_sea, load_sla
+from tests.stamp_cosim import Connection
 from tests.master_cosim import (
     HintSystem,
     Reads,
@@ -237,3 +238,94 @@ class TestLibcosimSsp:
             SYSTEMS, tmp_path, stamp_fmus, _libcosim_system, _run_libcosim, LIBCOSIM_DURATION, "libcosim"
         )
         print(f"\nlibcosim (SSP): {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+
+
+class TestHandWorked:
+    """The profiles' surprises, each seen in the master that has it."""
+
+    @pytest.mark.usefixtures("ecos")
+    def test_ecos_reads_the_future_and_rounds_70_ms_up(
+        self, stamp_fmus: dict[int, Path], tmp_path: Path
+    ) -> None:
+        """p (50 ms hint) -> c (20 ms), p -> q (70 ms hint), base 10 ms.
+
+        Ecos steps q every 80 ms (0.07 / 0.01 = 7.000000000000001); c's step at 60 ms
+        reads p's step [50, 100): the state at 100 ms, 40 ms ahead (W410).
+        """
+        system = HintSystem(
+            {"p": 50, "c": 20, "q": 70},
+            (Connection("p", "stamp", "c", 0), Connection("p", "stamp", "q", 0)),
+        )
+        tree, ssp = write_ssp(system, tmp_path, stamp_fmus)
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            cli_main(["import", str(ssp), "-o", str(tmp_path / "m.yaml"),
+                      "--master", "ecos", "--base-step", "0.01"])
+        assert "0.07 / 0.01 = 7.000000000000001" in err.getvalue()
+        assert "by up to 40 ms" in err.getvalue()
+        seen = run_ecos(ssp, system, 10, 240, tmp_path / "tmp")
+        assert sorted(t for (comp, _, t) in seen if comp == "q") == [0, 80, 160]
+        assert {t: v for (comp, _, t), v in seen.items() if comp == "c" and t <= 120} == {
+            0: None, 20: 0, 40: 0, 60: 50, 80: 50, 100: 50, 120: 100,
+        }
+
+    def test_libcosim_truncates_and_defaults(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """OSP-IS: stepSize 0.0157 on a 0.0001 s base runs every 15.6 ms (15,699,999 ns
+        truncated); without `BaseStepSize`, a 10 ms simulator runs every 100 ms."""
+        pytest.importorskip("libcosimpy")
+        from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimObserver import CosimObserver
+
+        from tests.stamp_cosim import StampSystem, osp_xml
+
+        cases = (("<BaseStepSize>0.0001</BaseStepSize>", "0.0157", 400, 15_600),
+                 ("", "0.01", 3, 100_000))
+        for i, (base, step, base_steps, period_us) in enumerate(cases):
+            folder = tmp_path / f"osp{i}"
+            folder.mkdir()
+            xml = osp_xml(StampSystem({"p": 1}, ()), folder, stamp_fmus)
+            xml = xml.replace("<BaseStepSize>0.001</BaseStepSize>", base)
+            xml = xml.replace('stepSize="0.001"', f'stepSize="{step}"')
+            (folder / "OspSystemStructure.xml").write_text(xml)
+            code, _ = _quiet_import(folder / "OspSystemStructure.xml", folder / "m.yaml")
+            assert code == 0
+            sla = load_sla(str(folder / "m.yaml"))
+            ticks = {"us": 1, "ms": 1000, "s": 1_000_000}[sla.time_unit]
+            assert sla.model("p").period * ticks == period_us
+            ex = CosimExecution.from_osp_config_file(str(folder))
+            observer = CosimObserver.create_last_value()
+            ex.add_observer(observer)
+            ref = {v.name.decode(): v.reference for v in ex.slave_variables(0)}["stamp"]
+            starts = set()
+            for _ in range(base_steps):
+                ex.step(1)
+                starts.add(round(observer.last_real_values(0, [ref])[0] * 1_000_000))
+            assert sorted(t for t in starts if t >= 0)[:2] == [0, period_us]
+
+    def test_fmpy_miswires_an_unconnected_input(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+        """c declares in0 (fed by p) and in1 (fed by nothing): W411, and FMPy feeds in1
+        from p, the producer of the connection it found before."""
+        system = HintSystem({"p": None, "c": None}, (Connection("p", "stamp", "c", 0),))
+        tree, ssp = write_ssp(system, tmp_path, stamp_fmus)
+        xml = (tree / "SystemStructure.ssd").read_text().replace(
+            '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>',
+            '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>'
+            '<ssd:Connector name="in1" kind="input"><ssc:Real/></ssd:Connector>',
+        )
+        import zipfile
+
+        with zipfile.ZipFile(ssp, "w") as z:
+            z.writestr("SystemStructure.ssd", xml)
+            z.write(stamp_fmus[4], "resources/Stamp4.fmu")
+        code, err = _quiet_import(ssp, tmp_path / "m.yaml", "--master", "fmpy", "--base-step", "0.01")
+        assert code == 0 and "warning[W411]: input connector `c.in1`" in err
+        wide = HintSystem(system.hints, system.connections + (Connection("p", "stamp", "c", 1),))
+        seen = run_fmpy(ssp, wide, 10, 50)
+        assert [seen[("c", 1, t)] for t in (0, 10, 20)] == ["0.0", 0, 10]
+
+
+def _quiet_import(config: Path, model: Path, *options: str) -> tuple[int, str]:
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = cli_main(["import", str(config), "-o", str(model), *options])
+    return code, err.getvalue()

@@ -20,7 +20,15 @@ from sla_sea.diagnostics import Diagnostic
 from sla_sea.importers.structure import Connection, Structure, Timing
 from sla_sea.importers.units import show
 from sla_sea.loading.reporter import Reporter
-from sla_sea.masters.plan import BaseStep, ModelStep, Plan, refuse, step_warning, warning
+from sla_sea.masters.plan import (
+    BaseStep,
+    ModelStep,
+    Plan,
+    own_step,
+    refuse,
+    step_warning,
+    warning,
+)
 from sla_sea.source import Span
 
 #: ``simulate_ssp``'s ``step_size`` when none is given: ``stop_time * 1e-2``, stop_time 1 s.
@@ -58,15 +66,26 @@ def plan(
                 "give the step it is run with: `--base-step 0.01` (or `base_step:`)",
             )
         )
+    file_base = structure.base_step
+    if file_base is not None and file_base.seconds != h:
+        warnings.append(
+            warning(
+                "W406",
+                f"FMPy ignores `osp:FixedStepAlgorithm` ({show(file_base.seconds)}): it steps"
+                f" every component at its `step_size`, {show(h)}",
+                file_base.span,
+                "ignored by FMPy",
+                "run FMPy with the step the file means, and give it to sla_sea (`--base-step`)",
+            )
+        )
     steps = []
     for c in structure.components:
-        asked = c.period or c.fmu_period
+        asked = own_step(structure, c) or c.fmu_period
         if asked is not None and asked.seconds != h:
             warnings.append(
                 step_warning(
-                    f"FMPy ignores the step `{c.name}` asks ({show(asked.seconds)}, its"
-                    f" {asked.origin}): it steps every component every {show(h)}, and so does"
-                    " the SLA",
+                    f"FMPy ignores the step `{c.name}` asks for ({show(asked.seconds)}): it steps"
+                    f" every component every {show(h)}, and so does the SLA",
                     asked.span,
                     "ignored by FMPy",
                     "run FMPy with the step this component needs, or accept it in the"
