@@ -228,8 +228,10 @@ def ecos_unavailable() -> str | None:
         # libecosc.so needs libtbb.so.12 and has no RPATH to the tbb wheel's folder; an
         # already loaded soname satisfies it (LD_LIBRARY_PATH is read only at start-up).
         ctypes.CDLL(str(tbb), mode=ctypes.RTLD_GLOBAL)
-    import ecospy  # noqa: F401
+    from ecospy import EcosLib
 
+    # Ecos logs every rounded hint (W406 says it in the report); its errors still show.
+    EcosLib.set_log_level("err")
     return None
 
 
