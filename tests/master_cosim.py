@@ -67,8 +67,9 @@ def ssd_xml(system: HintSystem) -> str:
     for comp, hint in system.hints.items():
         n = system.variant(comp)
         fed = sorted(c.k for c in system.connections if c.consumer == comp)
-        connectors = [f'<ssd:Connector name="in{k}" kind="input"><ssc:Real/></ssd:Connector>'
-                      for k in fed]
+        connectors = [
+            f'<ssd:Connector name="in{k}" kind="input"><ssc:Real/></ssd:Connector>' for k in fed
+        ]
         connectors += [
             f'<ssd:Connector name="{o}" kind="output"><ssc:Real/></ssd:Connector>'
             for o in ("stamp", *(f"fwd{k}" for k in range(n)))
@@ -91,7 +92,7 @@ def ssd_xml(system: HintSystem) -> str:
     experiment = ""
     if system.base is not None:
         experiment = (
-            '  <ssd:DefaultExperiment><ssd:Annotations><ssc:Annotation'
+            "  <ssd:DefaultExperiment><ssd:Annotations><ssc:Annotation"
             ' type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm'
             f' baseStepSize="{_seconds(system.base)}"/></osp:Algorithm></ssc:Annotation>'
             "</ssd:Annotations></ssd:DefaultExperiment>\n"
@@ -256,8 +257,9 @@ def run_ecos(ssp: Path, system: HintSystem, base: int, duration: int, tmp: Path)
     os.environ["TMPDIR"] = str(tmp)
     try:
         sim = EcosSimulation(ssp_path=str(ssp), step_size=base / 1000)
-        names = {c: ["stamp", *(f"fwd{k}" for k in range(system.input_count(c)))]
-                 for c in system.hints}
+        names = {
+            c: ["stamp", *(f"fwd{k}" for k in range(system.input_count(c)))] for c in system.hints
+        }
         reads: Reads = {}
 
         def sample() -> None:
@@ -332,7 +334,10 @@ def run_libcosim_ssp(tree: Path, system: HintSystem, base: int, duration: int) -
     refs: dict[str, list[int]] = {}
     for comp, i in index.items():
         by_name = {v.name.decode(): v.reference for v in ex.slave_variables(i)}
-        refs[comp] = [by_name["stamp"], *(by_name[f"fwd{k}"] for k in range(system.input_count(comp)))]
+        refs[comp] = [
+            by_name["stamp"],
+            *(by_name[f"fwd{k}"] for k in range(system.input_count(comp))),
+        ]
     reads: Reads = {}
     for _ in range(duration // base):
         ex.step(1)

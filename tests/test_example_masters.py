@@ -22,7 +22,16 @@ EXAMPLE = ROOT / "examples" / "masters"
 
 def _check(*args: str) -> tuple[int, dict[str, object]]:
     run = subprocess.run(
-        [sys.executable, "-m", "sla_sea", "check", str(EXAMPLE / "model.yaml"), *args, "-f", "json"],
+        [
+            sys.executable,
+            "-m",
+            "sla_sea",
+            "check",
+            str(EXAMPLE / "model.yaml"),
+            *args,
+            "-f",
+            "json",
+        ],
         capture_output=True,
         text=True,
         check=False,
@@ -69,10 +78,24 @@ def test_readme_commands_are_the_tested_ones() -> None:
 
 def test_the_import_writes_ecos_sea(tmp_path: Path) -> None:
     run = subprocess.run(
-        [sys.executable, "-m", "sla_sea", "import", str(EXAMPLE / "SystemStructure.ssd"),
-         "-o", str(tmp_path / "model.yaml"), "--mapping-out", str(tmp_path / "ecos.yaml"),
-         "--master", "ecos", "--base-step", "0.01"],
-        capture_output=True, text=True, check=False,
+        [
+            sys.executable,
+            "-m",
+            "sla_sea",
+            "import",
+            str(EXAMPLE / "SystemStructure.ssd"),
+            "-o",
+            str(tmp_path / "model.yaml"),
+            "--mapping-out",
+            str(tmp_path / "ecos.yaml"),
+            "--master",
+            "ecos",
+            "--base-step",
+            "0.01",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert run.returncode == 0, run.stderr
     assert "(master: ecos, base step 0.01 s)" in run.stdout

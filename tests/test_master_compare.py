@@ -24,6 +24,7 @@ import io
 import os
 import random
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +34,6 @@ pytest.importorskip("fmpy")
 
 from sla_sea.cli import main as cli_main
 from sla_sea.loader import load_sea, load_sla
-from tests.stamp_cosim import Connection
 from tests.master_cosim import (
     HintSystem,
     Reads,
@@ -47,6 +47,7 @@ from tests.master_cosim import (
     seen_within,
     write_ssp,
 )
+from tests.stamp_cosim import Connection
 
 SEED = 20260122
 QUICK_SYSTEMS = 50
@@ -63,7 +64,9 @@ def sla_import(ssp: Path, folder: Path, *options: str) -> tuple[Any, Any]:
     model, mapping = folder / "model.yaml", folder / "mapping.yaml"
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        code = cli_main(["import", str(ssp), "-o", str(model), "--mapping-out", str(mapping), *options])
+        code = cli_main(
+            ["import", str(ssp), "-o", str(model), "--mapping-out", str(mapping), *options]
+        )
     assert code == 0, err.getvalue()
     sla = load_sla(str(model))
     assert sla.time_unit == "ms"
@@ -80,32 +83,33 @@ def structure_route(ssp: Path, folder: Path, keys: str) -> tuple[Any, Any]:
     return sla, sla.execution.sea
 
 
-def _compare(
-    count: int,
-    tmp_path: Path,
-    fmus: dict[int, Path],
-    draw: Callable[[random.Random], tuple[HintSystem, int, list[str], str]],
-    run: Callable[[HintSystem, Path, Path, int, Path], Reads],
-    duration: int,
-    master: str,
-) -> tuple[int, int]:
-    """``count`` systems from ``draw``; returns (reads compared, systems the
-    alternative rule gets wrong is the caller's)."""
+@dataclass(frozen=True)
+class Bench:
+    """One master's comparison: how a system is drawn, how the master runs it."""
+
+    name: str
+    draw: Callable[[random.Random], tuple[HintSystem, int, list[str], str]]
+    run: Callable[[HintSystem, Path, Path, int, Path], Reads]
+    duration: int
+
+
+def _compare(bench: Bench, count: int, tmp_path: Path, fmus: dict[int, Path]) -> int:
+    """``count`` systems drawn by ``bench``, each run by its master: the reads compared."""
     rng = random.Random(SEED)
     reads = 0
     for i in range(count):
-        system, base, options, keys = draw(rng)
+        system, base, options, keys = bench.draw(rng)
         folder = tmp_path / f"s{i}"
         tree, ssp = write_ssp(system, folder, fmus)
         sla, sea = sla_import(ssp, folder, *options)
-        expected = predict(system, sla, sea, duration)
+        expected = predict(system, sla, sea, bench.duration)
         if i % 5 == 0:
             route = structure_route(ssp, folder, keys)
-            assert predict(system, *route, duration) == expected, f"system {i}: routes differ"
-        seen = seen_within(run(system, tree, ssp, base, folder / "tmp"), sla, duration)
-        assert differences(expected, seen, master) == [], f"system {i}: {system}"
+            assert predict(system, *route, bench.duration) == expected, f"system {i}: routes"
+        seen = seen_within(bench.run(system, tree, ssp, base, folder / "tmp"), sla, bench.duration)
+        assert differences(expected, seen, bench.name) == [], f"system {i}: {system}"
         reads += len(seen)
-    return reads, count
+    return reads
 
 
 # --- Ecos --------------------------------------------------------------------------------
@@ -122,8 +126,11 @@ def _ecos_system(rng: random.Random) -> tuple[HintSystem, int, list[str], str]:
     base = rng.choice((5, 10))
     # The file's own base step, which Ecos ignores (it runs at the one it is given).
     system = random_hint_system(rng, ECOS_HINTS, base=rng.choice((None, 1, 20)))
-    return system, base, ["--master", "ecos", "--base-step", f"{base}ms"], (
-        f"master: ecos\nbase_step: {base / 1000}\n"
+    return (
+        system,
+        base,
+        ["--master", "ecos", "--base-step", f"{base}ms"],
+        (f"master: ecos\nbase_step: {base / 1000}\n"),
     )
 
 
@@ -132,31 +139,30 @@ def _run_ecos(system: HintSystem, tree: Path, ssp: Path, base: int, tmp: Path) -
 
 
 ECOS_DURATION = 600
+ECOS = Bench("Ecos", _ecos_system, _run_ecos, ECOS_DURATION)
 
 
 @pytest.mark.usefixtures("ecos")
 class TestEcos:
     def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
         """50 random systems: Ecos's every read is the profile's."""
-        reads, _ = _compare(
-            QUICK_SYSTEMS, tmp_path, stamp_fmus, _ecos_system, _run_ecos, ECOS_DURATION, "Ecos"
-        )
+        reads = _compare(ECOS, QUICK_SYSTEMS, tmp_path, stamp_fmus)
         assert reads > 50 * QUICK_SYSTEMS
 
     @pytest.mark.deep
     def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
         """The first SYSTEMS of the same sequence (the figures of docs/fmi.md)."""
-        reads, _ = _compare(
-            SYSTEMS, tmp_path, stamp_fmus, _ecos_system, _run_ecos, ECOS_DURATION, "Ecos"
-        )
-        print(f"\nEcos: {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+        reads = _compare(ECOS, SYSTEMS, tmp_path, stamp_fmus)
+        print(f"\nEcos: {SYSTEMS} systems, {reads} reads, 0 disagreements")
 
-    def test_the_libcosim_rule_is_refuted(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+    def test_the_libcosim_rule_is_refuted(
+        self, stamp_fmus: dict[int, Path], tmp_path: Path
+    ) -> None:
         """The comparison discriminates: libcosim's SEA of the same file mispredicts Ecos."""
         rng = random.Random(SEED)
         wrong = 0
         for i in range(20):
-            system, base, options, _ = _ecos_system(rng)
+            system, base, _, _ = _ecos_system(rng)
             system = HintSystem(system.hints, system.connections, base=base)
             folder = tmp_path / f"s{i}"
             tree, ssp = write_ssp(system, folder, stamp_fmus)
@@ -174,8 +180,11 @@ FMPY_DURATION = 300
 def _fmpy_system(rng: random.Random) -> tuple[HintSystem, int, list[str], str]:
     step = rng.choice((10, 20))
     system = random_hint_system(rng, FMPY_HINTS, base=rng.choice((None, 5)))
-    return system, step, ["--master", "fmpy", "--base-step", str(step / 1000)], (
-        f"master: fmpy\nbase_step: {step}ms\n"
+    return (
+        system,
+        step,
+        ["--master", "fmpy", "--base-step", str(step / 1000)],
+        (f"master: fmpy\nbase_step: {step}ms\n"),
     )
 
 
@@ -183,20 +192,19 @@ def _run_fmpy(system: HintSystem, tree: Path, ssp: Path, step: int, tmp: Path) -
     return run_fmpy(ssp, system, step, FMPY_DURATION)
 
 
+FMPY = Bench("FMPy", _fmpy_system, _run_fmpy, FMPY_DURATION)
+
+
 class TestFmpy:
     def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
         """50 random systems: FMPy's every read is the profile's, 0.0 at t = 0 included."""
-        reads, _ = _compare(
-            QUICK_SYSTEMS, tmp_path, stamp_fmus, _fmpy_system, _run_fmpy, FMPY_DURATION, "FMPy"
-        )
+        reads = _compare(FMPY, QUICK_SYSTEMS, tmp_path, stamp_fmus)
         assert reads > 20 * QUICK_SYSTEMS
 
     @pytest.mark.deep
     def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
-        reads, _ = _compare(
-            SYSTEMS, tmp_path, stamp_fmus, _fmpy_system, _run_fmpy, FMPY_DURATION, "FMPy"
-        )
-        print(f"\nFMPy: {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+        reads = _compare(FMPY, SYSTEMS, tmp_path, stamp_fmus)
+        print(f"\nFMPy: {SYSTEMS} systems, {reads} reads, 0 disagreements")
 
 
 # --- libcosim on SSP ---------------------------------------------------------------------
@@ -214,6 +222,9 @@ def _run_libcosim(system: HintSystem, tree: Path, ssp: Path, base: int, tmp: Pat
     return run_libcosim_ssp(tree, system, base, LIBCOSIM_DURATION)
 
 
+LIBCOSIM = Bench("libcosim", _libcosim_system, _run_libcosim, LIBCOSIM_DURATION)
+
+
 class TestLibcosimSsp:
     @pytest.fixture(autouse=True)
     def _libcosim(self) -> None:
@@ -221,23 +232,13 @@ class TestLibcosimSsp:
 
     def test_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
         """50 random SSP systems: libcosim's SSP loader reads what the default profile says."""
-        reads, _ = _compare(
-            QUICK_SYSTEMS,
-            tmp_path,
-            stamp_fmus,
-            _libcosim_system,
-            _run_libcosim,
-            LIBCOSIM_DURATION,
-            "libcosim",
-        )
+        reads = _compare(LIBCOSIM, QUICK_SYSTEMS, tmp_path, stamp_fmus)
         assert reads > 50 * QUICK_SYSTEMS
 
     @pytest.mark.deep
     def test_many_random_systems(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
-        reads, _ = _compare(
-            SYSTEMS, tmp_path, stamp_fmus, _libcosim_system, _run_libcosim, LIBCOSIM_DURATION, "libcosim"
-        )
-        print(f"\nlibcosim (SSP): {SYSTEMS} systems, {reads} reads, 0 disagreements")  # noqa: T201
+        reads = _compare(LIBCOSIM, SYSTEMS, tmp_path, stamp_fmus)
+        print(f"\nlibcosim (SSP): {SYSTEMS} systems, {reads} reads, 0 disagreements")
 
 
 class TestHandWorked:
@@ -256,20 +257,38 @@ class TestHandWorked:
             {"p": 50, "c": 20, "q": 70},
             (Connection("p", "stamp", "c", 0), Connection("p", "stamp", "q", 0)),
         )
-        tree, ssp = write_ssp(system, tmp_path, stamp_fmus)
+        _, ssp = write_ssp(system, tmp_path, stamp_fmus)
         err = io.StringIO()
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-            cli_main(["import", str(ssp), "-o", str(tmp_path / "m.yaml"),
-                      "--master", "ecos", "--base-step", "0.01"])
+            cli_main(
+                [
+                    "import",
+                    str(ssp),
+                    "-o",
+                    str(tmp_path / "m.yaml"),
+                    "--master",
+                    "ecos",
+                    "--base-step",
+                    "0.01",
+                ]
+            )
         assert "0.07 / 0.01 = 7.000000000000001" in err.getvalue()
         assert "by up to 40 ms" in err.getvalue()
         seen = run_ecos(ssp, system, 10, 240, tmp_path / "tmp")
         assert sorted(t for (comp, _, t) in seen if comp == "q") == [0, 80, 160]
         assert {t: v for (comp, _, t), v in seen.items() if comp == "c" and t <= 120} == {
-            0: None, 20: 0, 40: 0, 60: 50, 80: 50, 100: 50, 120: 100,
+            0: None,
+            20: 0,
+            40: 0,
+            60: 50,
+            80: 50,
+            100: 50,
+            120: 100,
         }
 
-    def test_libcosim_truncates_and_defaults(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+    def test_libcosim_truncates_and_defaults(
+        self, stamp_fmus: dict[int, Path], tmp_path: Path
+    ) -> None:
         """OSP-IS: stepSize 0.0157 on a 0.0001 s base runs every 15.6 ms (15,699,999 ns
         truncated); without `BaseStepSize`, a 10 ms simulator runs every 100 ms."""
         pytest.importorskip("libcosimpy")
@@ -278,8 +297,10 @@ class TestHandWorked:
 
         from tests.stamp_cosim import StampSystem, osp_xml
 
-        cases = (("<BaseStepSize>0.0001</BaseStepSize>", "0.0157", 400, 15_600),
-                 ("", "0.01", 3, 100_000))
+        cases = (
+            ("<BaseStepSize>0.0001</BaseStepSize>", "0.0157", 400, 15_600),
+            ("", "0.01", 3, 100_000),
+        )
         for i, (base, step, base_steps, period_us) in enumerate(cases):
             folder = tmp_path / f"osp{i}"
             folder.mkdir()
@@ -302,24 +323,32 @@ class TestHandWorked:
                 starts.add(round(observer.last_real_values(0, [ref])[0] * 1_000_000))
             assert sorted(t for t in starts if t >= 0)[:2] == [0, period_us]
 
-    def test_fmpy_miswires_an_unconnected_input(self, stamp_fmus: dict[int, Path], tmp_path: Path) -> None:
+    def test_fmpy_miswires_an_unconnected_input(
+        self, stamp_fmus: dict[int, Path], tmp_path: Path
+    ) -> None:
         """c declares in0 (fed by p) and in1 (fed by nothing): W411, and FMPy feeds in1
         from p, the producer of the connection it found before."""
         system = HintSystem({"p": None, "c": None}, (Connection("p", "stamp", "c", 0),))
         tree, ssp = write_ssp(system, tmp_path, stamp_fmus)
-        xml = (tree / "SystemStructure.ssd").read_text().replace(
-            '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>',
-            '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>'
-            '<ssd:Connector name="in1" kind="input"><ssc:Real/></ssd:Connector>',
+        xml = (
+            (tree / "SystemStructure.ssd")
+            .read_text()
+            .replace(
+                '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>',
+                '<ssd:Connector name="in0" kind="input"><ssc:Real/></ssd:Connector>'
+                '<ssd:Connector name="in1" kind="input"><ssc:Real/></ssd:Connector>',
+            )
         )
         import zipfile
 
         with zipfile.ZipFile(ssp, "w") as z:
             z.writestr("SystemStructure.ssd", xml)
             z.write(stamp_fmus[4], "resources/Stamp4.fmu")
-        code, err = _quiet_import(ssp, tmp_path / "m.yaml", "--master", "fmpy", "--base-step", "0.01")
+        code, err = _quiet_import(
+            ssp, tmp_path / "m.yaml", "--master", "fmpy", "--base-step", "0.01"
+        )
         assert code == 0 and "warning[W411]: input connector `c.in1`" in err
-        wide = HintSystem(system.hints, system.connections + (Connection("p", "stamp", "c", 1),))
+        wide = HintSystem(system.hints, (*system.connections, Connection("p", "stamp", "c", 1)))
         seen = run_fmpy(ssp, wide, 10, 50)
         assert [seen[("c", 1, t)] for t in (0, 10, 20)] == ["0.0", 0, 10]
 

@@ -171,8 +171,15 @@ class TestImport:
     def test_ecos_mapping_and_summary(self, tmp_path: Path) -> None:
         ssd = _ssd(tmp_path, {"p": 50, "c": 20})
         code, out, err = _import(
-            str(ssd), "-o", str(tmp_path / "m.yaml"), "--mapping-out", str(tmp_path / "s.yaml"),
-            "--master", "ecos", "--base-step", "0.01",
+            str(ssd),
+            "-o",
+            str(tmp_path / "m.yaml"),
+            "--mapping-out",
+            str(tmp_path / "s.yaml"),
+            "--master",
+            "ecos",
+            "--base-step",
+            "0.01",
         )
         assert code == 0
         assert "(master: ecos, base step 0.01 s)" in out
@@ -210,8 +217,10 @@ class TestImport:
 
 
 class TestCheck:
-    MODEL = "sla: s\ntime_unit: ms\nstructure: SystemStructure.ssd\n{keys}constraints:\n" \
+    MODEL = (
+        "sla: s\ntime_unit: ms\nstructure: SystemStructure.ssd\n{keys}constraints:\n"
         "  - {{name: fresh, latency: p -> c, max: 60}}\n"
+    )
 
     def _check(self, tmp_path: Path, keys: str, *args: str) -> tuple[int, dict[str, object]]:
         _ssd(tmp_path, {"p": 50, "c": 20}, base=10)
@@ -249,7 +258,9 @@ class TestCheck:
         # 10 ms later (Gauss-Seidel): W410 too.
         assert (flow["min"], flow["max"], flow["value_age"]) == (0, 0, {"min": -10, "max": -10})
 
-    def test_no_mapping_and_no_master(self, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    def test_no_mapping_and_no_master(
+        self, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    ) -> None:
         (tmp_path / "SystemStructure.ssd").write_text(
             ssd_xml(HintSystem({"p": 50, "c": 20}, (Connection("p", "stamp", "c", 0),)))
         )

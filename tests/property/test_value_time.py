@@ -84,15 +84,20 @@ def ecos_systems(draw: st.DrawFn) -> tuple[Sla, Sea, int]:
     n = draw(st.integers(2, 5))
     span = Span.point("random.ssd")
     hints = [draw(st.sampled_from(HINTS)) for _ in range(n)]
-    edges = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=1,
-                          max_size=2 * n))
+    edges = draw(
+        st.lists(
+            st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=1, max_size=2 * n
+        )
+    )
     inputs = {i: [f"i{k}" for k, (_, b) in enumerate(edges) if b == i] for i in range(n)}
     components = tuple(
         Component(
             f"m{i}",
             None,
-            (*(Connector(p, "input", None, span) for p in inputs[i]),
-             Connector("o", "output", None, span)),
+            (
+                *(Connector(p, "input", None, span) for p in inputs[i]),
+                Connector("o", "output", None, span),
+            ),
             span,
             period=None if h is None else Timing(Fraction(h, 1000), span, "hint"),
         )
@@ -110,8 +115,13 @@ def ecos_systems(draw: st.DrawFn) -> tuple[Sla, Sea, int]:
     unit = choose_unit(applied, report, chosen.timesteps())
     assert unit == "ms"
     timed = timings(applied, unit, {}, report)
-    sla = Sla("ecos", unit, tuple(models(applied, timed)), tuple(dataflows(applied)),
-              fmus=frozenset(c.name for c in components))
+    sla = Sla(
+        "ecos",
+        unit,
+        tuple(models(applied, timed)),
+        tuple(dataflows(applied)),
+        fmus=frozenset(c.name for c in components),
+    )
     sea = chosen.sea(unit, report)
     assert sea is not None and not report.diagnostics
     return sla, sea, base

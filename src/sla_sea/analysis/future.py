@@ -48,8 +48,7 @@ def future_warnings(sla: Sla, sea: Sea) -> list[Diagnostic]:
         found.append(
             Diagnostic(
                 "W410",
-                f"`{df.label}` reads values from its consumer's future under `{sea.name}`"
-                + where,
+                f"`{df.label}` reads values from its consumer's future under `{sea.name}`" + where,
                 Severity.WARNING,
                 Label(df.span, "reads ahead of its own time") if df.span else None,
                 help=_fix(df.producer, df.consumer, period, unit, rule.placement),

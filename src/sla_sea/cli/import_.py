@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path as FsPath
 from typing import TYPE_CHECKING, Any
@@ -21,9 +22,11 @@ from sla_sea.cli.options import MASTER_CHOICES, base_step
 from sla_sea.diagnostics import Diagnostic, LoadError, Severity
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
+from sla_sea.source import Span
 
 if TYPE_CHECKING:
-    from sla_sea.importers.structure import Structure
+    from sla_sea.importers.structure import Structure, Timing
+    from sla_sea.importers.to_sla import Timed
     from sla_sea.masters.plan import Plan
 
 
@@ -120,20 +123,14 @@ def _plan(args: argparse.Namespace, structure: Structure, report: Reporter) -> P
         report.error(
             "E128",
             "`--base-step` is a master's, and no master runs this file by default",
-            structure.components[0].span if structure.components else _point(structure),
+            structure.components[0].span if structure.components else Span.point(structure.file),
             "no master",
             help="name the master: `--master libcosim`, `--master ecos` or `--master fmpy`",
         )
     return chosen
 
 
-def _point(structure: Structure) -> Any:
-    from sla_sea.source import Span  # noqa: PLC0415
-
-    return Span.point(structure.file)
-
-
-def _steps(plan: Plan | None) -> tuple[Any, ...]:
+def _steps(plan: Plan | None) -> tuple[Timing, ...]:
     return plan.timesteps() if plan else ()
 
 
@@ -146,7 +143,7 @@ def _master_words(plan: Plan | None) -> str:
 
 
 def _future(
-    structure: Structure, unit: str, timed: Any, name: str, plan: Plan
+    structure: Structure, unit: str, timed: Mapping[str, Timed], name: str, plan: Plan
 ) -> list[Diagnostic]:
     """W410 for the reads of the master's SEA that come from the consumer's future."""
     from sla_sea.analysis.future import future_warnings  # noqa: PLC0415

@@ -88,8 +88,7 @@ def plan(
                     f" every component every {show(h)}, and so does the SLA",
                     asked.span,
                     "ignored by FMPy",
-                    "run FMPy with the step this component needs, or accept it in the"
-                    " constraints",
+                    "run FMPy with the step this component needs, or accept it in the constraints",
                 )
             )
         steps.append(ModelStep(c.name, Timing(h, c.span, "FMPy `step_size`"), h))
@@ -141,8 +140,7 @@ def _unfed(structure: Structure) -> list[Diagnostic]:
             " producer of the connection it found before it",
             port.span,
             "mis-wired by FMPy",
-            "connect it, or remove the connector from the `.ssd` (its FMU keeps its start"
-            " value)",
+            "connect it, or remove the connector from the `.ssd` (its FMU keeps its start value)",
         )
         for comp in structure.components
         for port in comp.inputs

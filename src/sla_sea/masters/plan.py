@@ -88,9 +88,7 @@ class Plan:
 
     def with_initial(self, model: Model) -> Model:
         """``model`` with the initial values the master imposes on its outputs."""
-        values = {
-            port: value for (name, port), value in self.initial.items() if name == model.name
-        }
+        values = {port: value for (name, port), value in self.initial.items() if name == model.name}
         if not values:
             return model
         return replace(model, initial=MappingProxyType({**model.initial, **values}))
@@ -123,9 +121,7 @@ class Plan:
                 return None
             processors.append(Processor(s.name, (s.name,), ticks, timestep_given=True))
         description = " ".join(line.removeprefix("# ") for line in self.comment)
-        return Sea(
-            self.master, tuple(processors), description=description, exchange=self.exchange
-        )
+        return Sea(self.master, tuple(processors), description=description, exchange=self.exchange)
 
 
 def merged(structure: Structure, plan: Plan) -> tuple[Diagnostic, ...]:
