@@ -19,6 +19,7 @@ from sla_sea.loading.yamlnodes import YNode, YScalar
 from sla_sea.masters import MASTERS, plan
 from sla_sea.masters.basestep import EXPECTED, parse_base_step
 from sla_sea.masters.plan import BaseStep, Plan, merged
+from sla_sea.source import Span
 
 if TYPE_CHECKING:
     from sla_sea.loading.sla_reader import SlaReader
@@ -44,11 +45,12 @@ def master_plan(
             return None
         if base is not None:
             loader.report.error(
-                "E103",
-                "`base_step` is a master's, and no master runs this configuration",
-                base.span or structure.components[0].span,
+                "E103" if base.span else "E128",
+                f"{base.what} is a master's, and no master runs this configuration",
+                base.span or Span.point(loader.file),
                 "no master",
-                help="name the master beside it (`master: ecos`), or remove `base_step`",
+                help="name the master (`master: ecos` beside it, or `--master ecos`),"
+                " or remove the base step",
             )
             return None
         return structure, None
