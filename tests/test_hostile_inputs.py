@@ -237,15 +237,18 @@ class TestOutputs:
 
     @pytest.mark.parametrize(
         "value",
-        ["0", "-5ms", "1e-99999999", "ten", HUGE_DIGITS[:5000]],
+        ["0", "-5ms", "1e-99999999", "ten", HUGE_DIGITS],
         ids=["zero", "negative", "exponent", "word", "digits"],
     )
+    @pytest.mark.parametrize("option", ["--step-size", "--base-step"])
     def test_a_bad_step_size_option_is_a_usage_error(
-        self, tmp_path: FsPath, value: str, capsys: pytest.CaptureFixture[str]
+        self, tmp_path: FsPath, value: str, option: str, capsys: pytest.CaptureFixture[str]
     ) -> None:
+        """Both options read a time as the files' times are read: bounded on the text (a
+        100,000-digit `--base-step` was accepted, then could not be printed: exit 3)."""
         config = self._config(tmp_path)
         with deadline(10):
-            argv = ["import", str(config), "-o", str(tmp_path / "m.yaml"), f"--step-size={value}"]
-            assert main(argv) == 2
-        assert "argument --step-size: expected a step size > 0" in capsys.readouterr().err
+            argv = ["import", str(config), "-o", str(tmp_path / "m.yaml"), f"{option}={value}"]
+            assert main([*argv, "--master", "fmpy"]) == 2
+        assert f"argument {option}: expected a positive time" in capsys.readouterr().err
         assert not (tmp_path / "m.yaml").exists()

@@ -1136,9 +1136,9 @@ class TestCodes:
     """The code registry."""
 
     def test_names_are_kebab_case(self) -> None:
-        """Every code is `E`/`W` + 3 digits and its name is kebab-case."""
+        """Every code is `E`/`W`/`N` + 3 digits and its name is kebab-case."""
         for code, name in CODES.items():
-            assert re.fullmatch(r"[EW]\d{3}", code)
+            assert re.fullmatch(r"[EWN]\d{3}", code)
             assert re.fullmatch(r"[a-z]+(-[a-z0-9]+)*", name)
         assert len(set(CODES.values())) == len(CODES)
 

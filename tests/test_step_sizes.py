@@ -16,7 +16,6 @@ import pytest
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.importers import Timing
-from sla_sea.importers.steps import libcosim_factor, libcosim_nanoseconds
 from sla_sea.loader import load_sla
 from sla_sea.source import Span
 from tests.xmlconfigs import (
@@ -65,7 +64,7 @@ class TestOMSimulator:
         5 ms; the older form without the `oms:Annotations` wrapper reads the same."""
         s = read(tmp_path, _ab(oms_annotation(FIXED_5MS, wrapper=wrapper), base=None))
         assert periods(s) == {"A": Fraction(1, 200), "B": Fraction(1, 200)}
-        assert s.base_step is not None and s.base_step.seconds == Fraction(1, 200)
+        assert s.base_step is None  # only `osp:FixedStepAlgorithm` names libcosim the master
         assert codes(s) == []
 
     def test_nested_variable_step_solver_exchanges_at_the_root_step(self, tmp_path: FsPath) -> None:
@@ -164,55 +163,50 @@ class TestLibcosim:
         )
 
     @pytest.mark.parametrize(
-        ("hint", "period", "warned"),
-        [("0.025", Fraction(1, 50), True), ("0.004", Fraction(1, 100), True),
-         ("0.03", Fraction(3, 100), False), ("0", Fraction(1, 100), False)],
-    )  # fmt: skip
-    def test_step_size_hint_rounded_as_libcosim(
-        self, tmp_path: FsPath, hint: str, period: Fraction, warned: bool
+        ("hint", "period"),
+        [("0.025", 20), ("0.004", 10), ("0.03", 30), ("0", 10)],
+    )
+    def test_step_size_hint_as_written_then_as_libcosim_runs_it(
+        self, tmp_path: FsPath, hint: str, period: int
     ) -> None:
-        """Base 10 ms: libcosim steps a 25 ms hint every floor(2.5) = 2 base steps (20 ms),
-        a 4 ms hint every max(1, 0) = 1 (10 ms), 30 ms exactly, 0 every base step. The raw
-        hint stays on the component for masters that round otherwise."""
+        """The reader keeps the hint as written, with its span (a zero hint is no step of
+        its own: the base step). Under libcosim, the file's master (it has
+        `osp:FixedStepAlgorithm`, 10 ms), a 25 ms hint steps every floor(2.5) = 2 base
+        steps, 4 ms every max(1, 0) = 1, 30 ms exactly."""
         root = system(
             "root", component("A", OUT, extra=self._hint(hint)) + component("B", IN),
             connection("A", "y", "B", "u"),
         )  # fmt: skip
         s = read(tmp_path, ssd(root))
         a = s.component("A")
-        assert a is not None and a.period is not None and a.period.seconds == period
-        assert a.hint is not None and a.hint.seconds == Fraction(hint)
-        assert a.hint.span.line == 4
-        assert codes(s) == (["W406"] if warned else [])
-
-    def test_libcosim_truncates_seconds_to_nanoseconds(self) -> None:
-        """`4.1` s is the double 4.0999999999999996447..., times 1e9 truncated: 4099999999 ns,
-        so on a 0.1 s base libcosim steps it every 40 base steps, not 41."""
-        assert libcosim_nanoseconds(Fraction(41, 10)) == 4_099_999_999
-        assert libcosim_factor(Fraction(41, 10), Fraction(1, 10)) == (40, True)
-        assert libcosim_factor(Fraction(203, 10**6), Fraction(1, 10**4)) == (2, True)
-        assert libcosim_factor(Fraction(0), Fraction(1, 100)) == (1, False)
+        assert a is not None and a.period is not None
+        assert a.period.seconds == (Fraction(hint) or Fraction(1, 100))
+        assert a.period.span.line == (4 if Fraction(hint) else s.base_step.span.line)  # type: ignore[union-attr]
+        (tmp_path / "model.yaml").write_text("sla: x\nstructure: SystemStructure.ssd\n")
+        sla = load_sla(tmp_path / "model.yaml")
+        assert [m.period for m in sla.models] == [period, 10]
 
     def test_osp_step_size_zero_is_every_base_step(self, tmp_path: FsPath) -> None:
-        """`stepSize="0.0"` (the OSP validator's valid files): libcosim's decimation factor
-        is 1; a located N501 says so; the raw 0 is kept."""
+        """`stepSize="0.0"` (the OSP validator's valid files): libcosim reads it as
+        `duration::zero()`, like an absent one: every base step; a located N501 says so."""
         s = read(tmp_path, osp(simulator("A", "0.0")), "OspSystemStructure.xml")
         (a,) = s.components
         assert a.period is not None and a.period.seconds == Fraction(1, 100)
-        assert a.hint is not None and a.hint.seconds == 0
+        assert s.base_step is not None and a.period.span == s.base_step.span
         (n,) = s.warnings
         assert n.code == "N501" and n.span is not None and n.span.line == 5  # the Simulator
+        (tmp_path / "model.yaml").write_text("sla: x\nstructure: OspSystemStructure.xml\n")
+        assert [m.period for m in load_sla(tmp_path / "model.yaml").models] == [10]
 
     def test_osp_without_base_step_is_libcosims_default(self, tmp_path: FsPath) -> None:
-        """No `BaseStepSize`: libcosim's 0.1 s (`osp_config_parser.cpp`); `B`'s 0.25 s
-        becomes floor(2.5) = 2 base steps, 0.2 s (W406); `A` without `stepSize` 0.1 s."""
-        s = read(
-            tmp_path, osp(simulator("A") + simulator("B", "0.25"), base=None),
-            "OspSystemStructure.xml",
-        )  # fmt: skip
-        assert periods(s) == {"A": Fraction(1, 10), "B": Fraction(1, 5)}
-        assert s.base_step is not None and s.base_step.seconds == Fraction(1, 10)
-        assert sorted(codes(s)) == ["N501", "W406"]
+        """No `BaseStepSize`: the reader gives none; libcosim's profile runs its 0.1 s
+        (`osp_config_parser.cpp`): `B`'s 0.25 s is floor(2.5) = 2 base steps, 0.2 s."""
+        text = osp(simulator("A") + simulator("B", "0.25"), base=None)
+        s = read(tmp_path, text, "OspSystemStructure.xml")
+        assert s.base_step is None and periods(s) == {"A": None, "B": Fraction(1, 4)}
+        (tmp_path / "model.yaml").write_text("sla: x\nstructure: OspSystemStructure.xml\n")
+        sla = load_sla(tmp_path / "model.yaml")
+        assert sla.time_unit == "ms" and [m.period for m in sla.models] == [100, 200]
 
     def test_ecco_is_read_as_its_initial_step(self, tmp_path: FsPath) -> None:
         ecco = (
@@ -296,14 +290,15 @@ class TestPrecedence:
         text = out.read_text()
         assert "time_unit: ms" in text and text.count("period: 10") == 2
 
-    def test_step_size_option_is_the_base_for_hints(self, tmp_path: FsPath) -> None:
-        """libcosim needs the caller's algorithm when the file has none: the hint 25 ms is
-        rounded onto the 10 ms given (20 ms)."""
+    def test_a_hint_without_a_master_is_the_period(self, tmp_path: FsPath) -> None:
+        """No `osp:FixedStepAlgorithm`: no master rounds the 25 ms hint; `--step-size`
+        gives `B`, which has none."""
         hint = TestLibcosim()._hint("0.025")
         root = system("root", component("A", extra=hint) + component("B"))
         step = Timing(Fraction(1, 100), Span.point("<command line>"), "`--step-size`")
         s = read(tmp_path, ssd(root, base=None), step_size=step)
-        assert periods(s) == {"A": Fraction(1, 50), "B": Fraction(1, 100)}
+        assert s.base_step is None
+        assert periods(s) == {"A": Fraction(1, 40), "B": Fraction(1, 100)}
 
     def test_step_size_option_unused_for_osp(self, tmp_path: FsPath) -> None:
         step = Timing(Fraction(1, 100), Span.point("<command line>"), "`--step-size`")

@@ -13,6 +13,10 @@ import math
 from collections.abc import Callable
 from fractions import Fraction
 
+#: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
+#: the options loads no importer (a test keeps the two equal).
+MASTER_CHOICES = ("libcosim", "ecos", "fmpy")
+
 
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:
     return argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
@@ -89,27 +93,25 @@ def host_port(text: str) -> str:
     return text
 
 
-#: Seconds per unit of a step size written on the command line.
-_TIME_UNITS = {"s": Fraction(1), "ms": Fraction(1, 1000), "us": Fraction(1, 10**6)}
-_TIME_UNITS["ns"] = Fraction(1, 10**9)
+def base_step(text: str) -> str:
+    """A master's base step: seconds (``0.01``) or with a unit (``10ms``); kept as written."""
+    # Imported only when the option is given: `sla-check` without it loads no master.
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
+
+    if parse_base_step(text) is None:
+        raise _fail(EXPECTED, text)
+    return text
 
 
 def step_size(text: str) -> Fraction:
-    """A step size: ``10ms``, ``0.01`` (seconds), ``0.01s``, ``100us``, ``5ns``; > 0.
+    """``sla import --step-size``: seconds (``0.01``) or with a unit (``10ms``), exact.
 
-    The number is checked as every imported time is (bounded digits and exponent),
-    so a hostile value is refused before any arithmetic.
+    The same form and bounds as a master's base step (a hostile exponent is refused
+    before any arithmetic).
     """
-    from sla_sea.importers.units import parse_time  # noqa: PLC0415 - stdlib only, cheap
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
 
-    body = text.strip()
-    scale = Fraction(1)
-    for unit in ("ms", "us", "ns", "s"):
-        if body.endswith(unit):
-            body, scale = body[: -len(unit)].strip(), _TIME_UNITS[unit]
-            break
-    value = parse_time(body)
-    if not isinstance(value, Fraction) or value <= 0:
-        why = f" ({value})" if isinstance(value, str) and body else ""
-        raise _fail(f"a step size > 0 such as 10ms or 0.01 (seconds){why}", text)
-    return value * scale
+    seconds = parse_base_step(text)
+    if seconds is None:
+        raise _fail(EXPECTED, text)
+    return seconds

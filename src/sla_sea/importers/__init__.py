@@ -16,7 +16,7 @@ imports no FMI package. Every problem is a located
 Modules by job: ``xmlsafe`` (hardened, located XML), ``archive`` (bounded zip
 members in memory), ``units`` (exact seconds, parsed in bounded time),
 ``structure`` (the result), ``checks`` (references, directions, wiring),
-``steps`` (libcosim's rounding of a step), ``fmu``, ``osp``, ``ospgroups``,
+``fmu``, ``osp``, ``ospgroups``,
 ``ssp`` (the readers; ``ssp_connections``: SSP's direction rules and paths
 through systems; ``ssp_steps``: the tools' step-size annotations), ``to_sla``
 (structure -> SLA pieces), ``yaml_out`` (``sla import``'s files: the model file
@@ -94,8 +94,8 @@ def read_structure(
     ports come from the configuration's connectors and connections. The texts
     read are in ``Structure.sources`` (``LoadError.sources`` on failure).
     ``step_size`` is the step of the components the file gives none (``sla
-    import --step-size``); an OSP-IS file always gives one (libcosim's default
-    base step 0.1 s), so it is unused there (a note says so).
+    import --step-size``); an OSP-IS file always gives one (its master's base
+    step: libcosim's default is 0.1 s), so it is unused there (a note says so).
 
     Raises:
         LoadError: every problem found, located.

@@ -1,10 +1,10 @@
 """OSP-IS ``OspSystemStructure.xml``: libcosim's simulators, step sizes and connections.
 
-Read: ``BaseStepSize`` (libcosim's default 0.1 s when absent), ``Algorithm``
-(``ecco``: one adaptive step, read as fixed at ``EccoConfiguration/StepSize``),
-``Simulators/Simulator`` (``name``, ``source``, ``stepSize``: zero or absent is
-every base step, any other value rounded as libcosim rounds it;
-``InitialValues``), ``Connections/VariableConnection`` (and the older
+Read: ``BaseStepSize``, ``Algorithm`` (``ecco``: one adaptive step, read as
+fixed at ``EccoConfiguration/StepSize``), ``Simulators/Simulator`` (``name``,
+``source``, ``stepSize`` as written, zero being every base step as when it is
+absent; the master's profile rounds it, ``sla_sea.masters``; ``InitialValues``),
+``Connections/VariableConnection`` (and the older
 ``VariableConnections/ScalarConnection``). A simulator's ports come from its
 FMU's model description when the ``source`` file exists; otherwise from the
 connections that name it. A connection's direction is libcosim's
@@ -24,7 +24,6 @@ import os
 from sla_sea.importers.checks import Builder, End, note, time_value, unknown_construct, warning
 from sla_sea.importers.fmu import read_fmu
 from sla_sea.importers.ospgroups import Group, pair, read_groups
-from sla_sea.importers.steps import LIBCOSIM_DEFAULT_BASE, libcosim_period
 from sla_sea.importers.structure import Component, Connection, Connector, Structure, Timing
 from sla_sea.importers.units import quote, show
 from sla_sea.importers.xmlsafe import Element
@@ -44,7 +43,7 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
     report = Reporter()
     b = Builder(file, "osp", report)
     b.warnings.extend(root.notes)
-    base = _base_step(root, b)
+    base = _base_step(root, b.report)
     ecco: Timing | None = None
     for child in root.children:
         if child.tag == "Algorithm" and child.text.lower() == "ecco":
@@ -88,30 +87,15 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
     return b.finish(base, "common-steps")
 
 
-def _base_step(root: Element, b: Builder) -> Timing:
-    """`BaseStepSize`, or libcosim's default (0.1 s) with a note."""
+def _base_step(root: Element, report: Reporter) -> Timing | None:
+    """`BaseStepSize` (without it, libcosim's profile runs its default, 0.1 s)."""
     element = root.find("BaseStepSize")
-    if element is not None:
-        base = time_value(
-            element.text, element.span, "`BaseStepSize`", "OSP `BaseStepSize`", b.report
-        )
-        if base is not None:
-            return base
-        return Timing(LIBCOSIM_DEFAULT_BASE, element.span, "OSP `BaseStepSize`")
-    b.warnings.append(
-        note(
-            "N501",
-            f"no `BaseStepSize`: libcosim's default, {show(LIBCOSIM_DEFAULT_BASE)},"
-            " is the base step",
-            root.span,
-            "no base step",
-            "write `<BaseStepSize>` to choose it",
-        )
-    )
-    return Timing(LIBCOSIM_DEFAULT_BASE, root.span, "libcosim's default `BaseStepSize`")
+    if element is None:
+        return None
+    return time_value(element.text, element.span, "`BaseStepSize`", "OSP `BaseStepSize`", report)
 
 
-def _ecco(root: Element, algorithm: Element, base: Timing, b: Builder) -> Timing:
+def _ecco(root: Element, algorithm: Element, base: Timing | None, b: Builder) -> Timing | None:
     """ECCO steps every simulator at one adaptive step: read as fixed at its initial value."""
     config = root.find("EccoConfiguration")
     bounds: dict[str, Timing | None] = {}
@@ -123,6 +107,8 @@ def _ecco(root: Element, algorithm: Element, base: Timing, b: Builder) -> Timing
             else None
         )
     step = bounds["StepSize"] or base
+    if step is None:
+        return None  # libcosim refuses ecco without its configuration; the base step decides
     low, high = bounds["MinimumStepSize"], bounds["MaximumStepSize"]
     between = f" between {show(low.seconds)} and {show(high.seconds)}" if low and high else ""
     b.warnings.append(
@@ -168,7 +154,7 @@ def _connections(root: Element) -> list[Element]:
 def _simulator(
     sim: Element,
     b: Builder,
-    base: Timing,
+    base: Timing | None,
     folder: str,
     *,
     limits: LoadLimits,
@@ -185,7 +171,7 @@ def _simulator(
             help='write `<Simulator name="..." source="model.fmu"/>`',
         )
         return
-    period, hint = _step(sim, name, base, b, ecco=ecco is not None)
+    period = _step(sim, name, base, b, ecco=ecco is not None)
     source = sim.get("source")
     connectors: tuple[Connector, ...] = ()
     fmu_period = offset = None
@@ -225,35 +211,35 @@ def _simulator(
             fmu_period=fmu_period,
             offset=offset,
             initial=tuple(initial),
-            hint=hint,
         ),
         ports_known=known,
     )
 
 
-def _step(
-    sim: Element, name: str, base: Timing, b: Builder, *, ecco: bool
-) -> tuple[Timing | None, Timing | None]:
-    """A simulator's period (libcosim's rounding of its `stepSize`) and the raw value."""
+def _step(sim: Element, name: str, base: Timing | None, b: Builder, *, ecco: bool) -> Timing | None:
+    """A simulator's own step as written (the master's profile rounds it), else the base.
+
+    ``stepSize="0.0"`` is every base step, as an absent `stepSize` is: libcosim reads
+    both as `duration::zero()` (`osp_config_parser.cpp`).
+    """
     step = sim.get("stepSize")
-    if step is None:
-        return base, None
+    if step is None or ecco:
+        return base
     what = f"`stepSize` of `{name}`"
-    hint = time_value(step, sim.span, what, "OSP `stepSize`", b.report, zero=True)
-    if hint is None or ecco:
-        return base, hint
-    if hint.seconds == 0:
-        b.warnings.append(
-            note(
-                "N501",
-                f'`stepSize="{quote(step)}"` of `{name}`: libcosim steps it every base step'
-                f" ({show(base.seconds)})",
-                sim.span,
-                "every base step",
-                "write the step size, or leave `stepSize` out, which means the same",
-            )
+    asked = time_value(step, sim.span, what, "OSP `stepSize`", b.report, zero=True)
+    if asked is None or asked.seconds != 0:
+        return asked
+    b.warnings.append(
+        note(
+            "N501",
+            f'`stepSize="{quote(step)}"` of `{name}`: libcosim steps it every base step'
+            + (f" ({show(base.seconds)})" if base is not None else ""),
+            sim.span,
+            "every base step",
+            "write the step size, or leave `stepSize` out, which means the same",
         )
-    return libcosim_period(hint, base, what, b.warnings), hint
+    )
+    return base
 
 
 def _connection(conn: Element, b: Builder, bonds: set[str]) -> None:

@@ -7,10 +7,11 @@ connectors' kinds, and those that pass through systems' own connectors or a
 signal dictionary are followed to the components at both ends, so each SLA
 dataflow joins two components. Step sizes come from the tools' annotations
 (:mod:`~sla_sea.importers.ssp_steps`; SSP itself has none), in this order: a
-component's ``osp:StepSizeHint`` (rounded onto the base step as libcosim does),
-libcosim's ``osp:FixedStepAlgorithm``, the nearest enclosing system's
-OMSimulator (or 2018 draft) master step, an OMSimulator 3.x named solver, then
-the caller's default (``sla import --step-size``). Parameters, geometry and
+component's ``osp:StepSizeHint`` (as written: the master's profile rounds it onto
+its base step, ``sla_sea.masters``), libcosim's ``osp:FixedStepAlgorithm`` (the
+structure's base step), the nearest enclosing system's OMSimulator (or 2018
+draft) master step, an OMSimulator 3.x named solver, then the caller's default
+(``sla import --step-size``). Parameters, geometry and
 other annotations are ignored (listed, never silently: see ``Structure.ignored``).
 """
 
@@ -31,7 +32,6 @@ from sla_sea.importers.ssp_steps import (
     system_step,
     variable_step_warning,
 )
-from sla_sea.importers.steps import libcosim_period
 from sla_sea.importers.structure import Component, Connector, Structure, Timing
 from sla_sea.importers.units import show
 from sla_sea.importers.xmlsafe import Element
@@ -71,8 +71,6 @@ class _Ctx:
     solvers: dict[str, Step] = field(default_factory=dict)
     #: Components given the caller's default step, for the note that says so.
     defaulted: list[str] = field(default_factory=list)
-    #: The root system's master step (OMSimulator, the drafts), the base step without libcosim's.
-    root: Timing | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -121,15 +119,14 @@ def read_ssd(
                 "step from `--step-size`",
             )
         )
-    return b.finish(ctx.osp or ctx.root or default_step)
+    # Only libcosim's annotation is a base step: it names libcosim the file's master.
+    return b.finish(ctx.osp)
 
 
 def _system(system: Element, prefix: str, ctx: _Ctx, outer: _Enclosing) -> None:
     b = ctx.b
     here = prefix.rstrip(".")
     enclosing = _step_of(system, here, ctx, outer)
-    if not here and enclosing.master is not None:
-        ctx.root = enclosing.master.timing
     own: dict[str, Declared] = {}
     for conn in _children(system, "Connectors"):
         kind = conn.get("kind") or ""
@@ -245,7 +242,7 @@ def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) ->
     if info is not None:
         b.warnings.extend(info.warnings)
     ctx.g.components[name] = declared if known else None
-    period, hint = _period(element, name, ctx, enclosing)
+    period = _period(element, name, ctx, enclosing)
     b.add(
         Component(
             name,
@@ -255,25 +252,23 @@ def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) ->
             period=period,
             fmu_period=info.period if info else None,
             offset=info.offset if info else None,
-            hint=hint,
         ),
         ports_known=known,
     )
 
 
-def _period(
-    element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing
-) -> tuple[Timing | None, Timing | None]:
-    """A component's period by the precedence of the module's docstring, and its hint."""
+def _period(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) -> Timing | None:
+    """A component's period by the precedence of the module's docstring, as written."""
     master = enclosing.master.timing if enclosing.master is not None else None
     reference = solver_reference(element)
     if reference is not None and reference in ctx.solvers:
         named = ctx.solvers[reference]
         if not named.exact:
-            ctx.b.warnings.append(variable_step_warning(named, f"component `{name}`", named.timing))
+            ctx.b.warnings.append(
+                variable_step_warning(named, f"component `{name}`", named.timing)
+            )
         master = master or named.timing
     base = ctx.osp or master or ctx.default
-    hint: Timing | None = None
     for written in osp_annotations(element, "StepSizeHint"):
         hint = time_value(
             written.get("value") or "",
@@ -283,10 +278,8 @@ def _period(
             ctx.b.report,
             zero=True,
         )
-    if hint is not None:
-        if base is None:
-            return (hint if hint.seconds > 0 else None), hint
-        return libcosim_period(hint, base, f"`StepSizeHint` of `{name}`", ctx.b.warnings), hint
+        if hint is not None and hint.seconds > 0:
+            return hint  # a zero hint is every base step, as no hint (`ssp_loader.cpp`)
     if base is ctx.default and base is not None:
         ctx.defaulted.append(name)
-    return base, None
+    return base

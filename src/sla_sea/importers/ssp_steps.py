@@ -6,8 +6,8 @@ and how each is read here:
 
 - libcosim (``type="com.opensimulationplatform"``): ``osp:FixedStepAlgorithm
   baseStepSize`` under ``DefaultExperiment``, the base step of every component;
-  ``osp:StepSizeHint value`` on a component, rounded onto the base step as
-  libcosim rounds it (:mod:`~sla_sea.importers.steps`).
+  ``osp:StepSizeHint value`` on a component, as written (libcosim's profile,
+  ``sla_sea.masters.libcosim``, rounds it down onto the base step; Ecos's up).
 - OMSimulator 2.x (``type="org.openmodelica"``, with or without the
   ``oms:Annotations`` wrapper): ``oms:SimulationInformation`` on a system, holding
   ``oms:FixedStepMaster stepSize`` (a co-simulation master: its step is the

@@ -47,17 +47,14 @@ class Component:
     source: str | None
     connectors: tuple[Connector, ...]
     span: Span
-    #: The configuration's own step size as the default master runs it (OSP `stepSize`
-    #: or `BaseStepSize`, SSP annotations; libcosim's rounding onto the base step).
+    #: The configuration's own step size as written (OSP `stepSize`, else `BaseStepSize`;
+    #: SSP `osp:StepSizeHint`, else the tools' system steps): a master rounds it.
     period: Timing | None = None
     #: The FMU's suggestion (FMI 3 periodic clock, else `DefaultExperiment stepSize`).
     fmu_period: Timing | None = None
     offset: Timing | None = None
     #: Start values the configuration gives to variables (OSP `InitialValues`).
     initial: tuple[tuple[str, str, Span], ...] = ()
-    #: The component's own step as written, before any master rounds it (OSP `stepSize`,
-    #: zero included; SSP `osp:StepSizeHint`): each master rounds it its own way.
-    hint: Timing | None = None
 
     @property
     def inputs(self) -> tuple[Connector, ...]:
@@ -94,8 +91,7 @@ class Structure:
     warnings: tuple[Diagnostic, ...] = ()
     #: Ignored items (parameters, functions...) for `--verbose` listings.
     ignored: tuple[str, ...] = ()
-    #: The master's base step (OSP `BaseStepSize`, or libcosim's default 0.1 s; the SSP
-    #: `osp:FixedStepAlgorithm`, else the system step an OMSimulator annotation gives).
+    #: The master's base step (OSP `BaseStepSize`, SSP `osp:FixedStepAlgorithm`), if given.
     base_step: Timing | None = None
     #: How the source tool exchanges data between simulators: libcosim's
     #: fixed-step algorithm transfers values only at common step boundaries.

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
@@ -49,13 +49,17 @@ def used_period(c: Component, written: Collection[str] = ()) -> Timing | None:
 
 
 def choose_unit(
-    structure: Structure, report: Reporter, written: Collection[str] = ()
+    structure: Structure,
+    report: Reporter,
+    extra: Iterable[Timing] = (),
+    written: Collection[str] = (),
 ) -> str | None:
     """The coarsest unit holding every time used exactly (E126 if none down to ns).
 
-    ``written``: the components whose period the model file gives.
+    ``extra``: other times it must hold (a master's base step); ``written``: the
+    components whose period the model file gives (their FMU's step is not used).
     """
-    times: list[tuple[Fraction, Span]] = []
+    times: list[tuple[Fraction, Span]] = [(t.seconds, t.span) for t in extra]
     for c in structure.components:
         for t in (used_period(c, written), c.offset):
             if t is not None:

@@ -21,6 +21,7 @@ from sla_sea.importers import Structure, read_fmus, read_structure
 from sla_sea.importers.to_sla import choose_unit, dataflows, models, timings
 from sla_sea.loading.endpoints import ModelInfo
 from sla_sea.loading.files import LoadLimits
+from sla_sea.loading.master_key import master_plan
 from sla_sea.loading.sla_reader import Imported
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq
@@ -53,8 +54,14 @@ def read_key(
     models_node: YNode | None,
     limits: LoadLimits,
     periods_node: YNode | None = None,
+    *,
+    master_nodes: tuple[YNode | None, YNode | None] = (None, None),
 ) -> Imported | None:
-    """Import the configuration; set the loader's unit and register its models and dataflows."""
+    """Import the configuration; set the loader's unit and register its models and dataflows.
+
+    ``master_nodes``: the model file's ``master:`` and ``base_step:`` (the loader's
+    ``--master`` choice overrides them): the master whose execution gives the periods.
+    """
     files = _paths(loader, node)
     if not files:
         return None
@@ -68,13 +75,18 @@ def read_key(
         loader.sources.update(exc.sources)
         return None
     loader.sources.update(structure.sources)
+    planned = master_plan(loader, structure, *master_nodes)
+    if planned is None:
+        return None
+    structure, plan = planned
     written = _written_periods(loader, structure, models_node)
     if periods_node is not None:
         _periods_key(loader, structure, periods_node, written)
     if loader.unit is None:
         # Only the times used choose the unit: a period the model file writes
         # replaces the FMU's, whose step then need not be representable.
-        loader.unit = choose_unit(structure, loader.report, written)
+        steps = plan.timesteps() if plan else ()
+        loader.unit = choose_unit(structure, loader.report, steps, written)
         if loader.unit is None:
             return None
     notes: list[Diagnostic] = []
@@ -83,8 +95,9 @@ def read_key(
         return None
     if notes:
         structure = replace(structure, warnings=(*structure.warnings, *notes))
-    imported = Imported(structure)
+    imported = Imported(structure, plan=plan)
     for m in models(structure, timed):
+        m = plan.with_initial(m) if plan else m  # noqa: PLW2901 - the master's initial values
         imported.models[m.name] = m
         imported.names.add(m.name)
         imported.names.update(p.name for p in (*m.inputs, *m.outputs))
