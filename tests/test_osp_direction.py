@@ -137,3 +137,14 @@ def test_power_bond_roles_are_not_the_data_direction(tmp_path: FsPath) -> None:
     assert flows(s) == ["chassis.velocity -> wheel.in_vel", "wheel.force -> chassis.in_force"]
     assert codes(s) == ["W420"]
     assert any("power bonds `b1`" in item and "roles" in item for item in s.ignored)
+
+
+def test_a_calculated_parameter_is_a_source(tmp_path: FsPath) -> None:
+    """libcosim's `connect_variables`: a first `Variable` that is an FMU calculatedParameter
+    is the source (and the model gets it as an output port)."""
+    _fmus(tmp_path, a={"gain": "calculatedParameter"}, b={"k": "input"})
+    text = osp(simulator("a") + simulator("b"), variable_connection(("a", "gain"), ("b", "k")))
+    s = read(tmp_path, text, OSP_FILE)
+    assert flows(s) == ["a.gain -> b.k"]
+    a = s.component("a")
+    assert a is not None and [p.name for p in a.outputs] == ["gain"]

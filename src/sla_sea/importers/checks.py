@@ -130,6 +130,8 @@ class Builder:
         self.fed: dict[tuple[str, str], Connection] = {}
         #: Connections whose direction came from the element order (no port known).
         self.assumed: list[Connection] = []
+        #: Per component, the FMU's calculatedParameters: sources when a connection uses them.
+        self.calculated: dict[str, frozenset[str]] = {}
         #: Inputs no model feeds but something else does (the system's own input, a
         #: parameter): what feeds them, for W404.
         self.fed_by: dict[tuple[str, str], str] = {}
@@ -169,6 +171,10 @@ class Builder:
             )
             return None
         found = ports.get(end.connector)
+        if found is None and end.connector in self.calculated.get(end.element, ()):
+            # libcosim connects a calculatedParameter as a source (`connect_variables`).
+            found = Connector(end.connector, "output", None, end.span)
+            ports[end.connector] = found
         if found is None and end.element in self.inferred and kind is not None:
             found = Connector(end.connector, kind, None, end.span)  # type: ignore[arg-type]
             ports[end.connector] = found
@@ -187,6 +193,8 @@ class Builder:
         """The kind of a connector whose component's ports are known (its FMU was read)."""
         if end.element in self.inferred:
             return None
+        if end.connector in self.calculated.get(end.element, ()):
+            return "output"
         port = self.ports.get(end.element, {}).get(end.connector)
         return port.kind if port is not None else None
 

@@ -182,6 +182,9 @@ def _simulator(
         info = read_fmu(path, source or path, limits)
         connectors, fmu_period, offset, known = info.connectors, info.period, info.offset, True
         b.warnings.extend(info.warnings)
+        b.calculated[name] = frozenset(
+            v for v, causality in info.others.items() if causality == "calculatedParameter"
+        )
         model_name = info.model_name or model_name
         # Only with the FMU: a group's variables need their causality to be connected.
         described = f"{model_name}_OspModelDescription.xml"

@@ -264,9 +264,7 @@ def _period(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) -> Ti
     if reference is not None and reference in ctx.solvers:
         named = ctx.solvers[reference]
         if not named.exact:
-            ctx.b.warnings.append(
-                variable_step_warning(named, f"component `{name}`", named.timing)
-            )
+            ctx.b.warnings.append(variable_step_warning(named, f"component `{name}`", named.timing))
         master = master or named.timing
     base = ctx.osp or master or ctx.default
     for written in osp_annotations(element, "StepSizeHint"):
