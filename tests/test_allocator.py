@@ -383,7 +383,7 @@ class TestCli:
         cfg.write_text("processors: 2\npinned: {A: lp1, B: lp1}\napart: [[A, B]]\n")
         code = main(["allocate", str(FIG9), "--config", str(cfg)])
         assert code == 1
-        assert "no mapping" in capsys.readouterr().out
+        assert "no mapping" in capsys.readouterr().err  # a person's line: stderr
 
     def test_bad_config_exits_2(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
         """An invalid options file is an input error (exit 2) naming the key."""

@@ -36,7 +36,7 @@ class TestProcessorsMeansN:
         """
         out = tmp_path / "m.yaml"
         assert main(["allocate", str(RROSACE), "--processors", "3", "-o", str(out)]) == 0
-        text = capsys.readouterr().out
+        text = capsys.readouterr().err  # the summary is for people: stderr
         sla = load_sla(RROSACE)
         sea = load_sea(str(out), sla)
         assert len(sea.processors) == 3
@@ -79,7 +79,7 @@ class TestExplanationsNameOptions:
     ) -> None:
         """Three models apart on two processors: the message names `--apart A,B,C`."""
         code = main(["allocate", str(FIG9), "--processors", "2", "--apart", "A,B,C"])
-        out = capsys.readouterr().out
+        out = capsys.readouterr().err
         assert code == 1
         assert "`--apart A,B,C`" in out
 
@@ -101,6 +101,87 @@ class TestExplanationsNameOptions:
         assert set(r.conflict) == {"c-coincident", "zero-age"}
         assert set(r.conflict_options) == {"--pin C=lp1", "--pin B=lp2"}
         assert "`--pin C=lp1`" in r.message
+
+
+def _two_monitors() -> Sla:
+    """A feeds B, C and D; C and D each compare A's value direct and through B.
+
+    With exactly 4 processors every model is alone: `A -> C` has one remote
+    hop (delay 10) and `A -> B -> C` two (delay 20), so each coincidence breaks
+    on its own, whatever the order; with fewer processors both can hold.
+    """
+    from sla_sea.model import CoincidenceConstraint, Dataflow, Model, Port
+
+    models = (
+        Model("A", 10, outputs=(Port("t"),)),
+        Model("B", 10, inputs=(Port("a"),), outputs=(Port("t"),)),
+        Model("C", 10, inputs=(Port("a"), Port("b"))),
+        Model("D", 10, inputs=(Port("a"), Port("b"))),
+    )
+    ab, ac = Dataflow("A", "t", "B", "a"), Dataflow("A", "t", "C", "a")
+    bc = Dataflow("B", "t", "C", "b")
+    ad, bd = Dataflow("A", "t", "D", "a"), Dataflow("B", "t", "D", "b")
+    c = CoincidenceConstraint("c-at-C", "C", paths=(Path((ac,)), Path((ab, bc))))
+    d = CoincidenceConstraint("c-at-D", "D", paths=(Path((ad,)), Path((ab, bd))))
+    return Sla("monitors", "ms", models, (ab, ac, bc, ad, bd), (c, d))
+
+
+class TestWhatIsTrue:
+    """The summary says what is true: which constraints conflict, what the solver proved."""
+
+    def test_every_constraint_that_cannot_hold_alone_is_named(
+        self, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Both coincidences break alone on 4 processors: both named (deletion filtering
+        alone keeps the last one it tries, and named only `c-at-D`)."""
+        r = allocate(_two_monitors(), 4, exact=True)
+        assert r.status == "infeasible"
+        assert r.conflict_alone == ("c-at-C", "c-at-D")
+        assert r.conflict == ("c-at-C", "c-at-D")
+        assert r.conflict_options == ("--processors 4",)
+        assert r.message == (
+            "neither `c-at-C` nor `c-at-D` can hold with exactly 4 processors, even alone"
+        )
+
+    def test_cpsat_says_what_it_proved(self) -> None:
+        """CP-SAT on R-ROSACE, 3 processors, no time limit: no "time limit" claimed.
+
+        CP-SAT's OPTIMAL is for its integer restriction of the MILP; the max load
+        0.2 (`flight_dynamics` alone: 1.0 / 5) meets its lower bound, so the load
+        is proven least, the traffic at that load is not.
+        """
+        pytest.importorskip("ortools")
+        r = allocate(load_sla(RROSACE), 3, solver="cpsat")
+        assert r.status == "feasible"
+        assert r.solver_status == "OPTIMAL"
+        assert "time limit" not in r.message
+        assert "CP-SAT reports OPTIMAL on its integer model" in r.message
+        assert "so it is optimal for the max load" in r.message
+        assert r.gap == pytest.approx(0.0)
+
+    def test_scip_at_its_gap_is_optimal(self) -> None:
+        """SCIP stopping at the relative gap it was given is "optimal", like HiGHS."""
+        pytest.importorskip("pyscipopt")
+        r = allocate(load_sla(RROSACE), 3, solver="scip")
+        assert (r.status, r.message) == ("optimal", "")
+
+    def test_balance_without_costs_warns(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Fig. 9 has no `cost`: every load is 0 and balancing compared nothing."""
+        assert main(["allocate", str(FIG9), "-n", "2", "-o", str(tmp_path / "m.yaml")]) == 0
+        err = capsys.readouterr().err
+        assert (
+            "warning: no model of `fig9` has a `cost`, so every load is 0: `balance` had "
+            "nothing to balance (the mapping has the least traffic); give each model the time "
+            "one run takes, in ms, under `models:` (e.g. `A: {period: 10, cost: 1}`)"
+        ) in err
+
+    def test_costs_given_no_warning(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        assert main(["allocate", str(RROSACE), "-n", "3", "-o", str(tmp_path / "m.yaml")]) == 0
+        assert "warning:" not in capsys.readouterr().err
 
 
 class TestDeterminism:

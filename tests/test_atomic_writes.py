@@ -10,9 +10,12 @@ so unwritable places are a path under a regular file and ``/proc``.
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Callable
 from pathlib import Path as FsPath
@@ -114,7 +117,7 @@ class TestEveryWriterIsAtomic:
         code = main(_command(name, out, tmp_path))
         _, err = capsys.readouterr()
         assert code == 2
-        assert f"cannot write `{out}`: Not a directory" in err
+        assert f"cannot write `{out}`: `{blocker}` is a file, not a folder" in err
 
     def test_proc_is_unwritable_even_for_root(self, capsys: pytest.CaptureFixture[str]) -> None:
         """``sla check -o /proc/sla-report.json`` is exit 2 with a ``cannot write`` message."""
@@ -211,6 +214,80 @@ class TestInterruption:
 
     def test_missing_directory_raises_atomic_write_error(self, tmp_path: FsPath) -> None:
         """A target in a directory that does not exist is ``AtomicWriteError``, nothing created."""
-        with pytest.raises(AtomicWriteError, match="No such file or directory"):
+        with pytest.raises(AtomicWriteError, match=r"the folder `.*nope` does not exist"):
             write_atomic(tmp_path / "nope" / "x.json", "{}")
         assert list(tmp_path.iterdir()) == []
+
+
+class TestTheTargetsReason:
+    """A failed write names why the target cannot be written, never the temporary's error."""
+
+    def test_proc_file_names_its_folder(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """``-o /proc/version``: `/proc` takes no new file (not "No such file or directory")."""
+        if not os.path.isfile("/proc/version"):
+            pytest.skip("no /proc/version here")
+        code = main(["check", FIG9, FIG9_MAP, "-o", "/proc/version"])
+        err = capsys.readouterr().err
+        assert code == 2
+        assert "cannot write `/proc/version`: `/proc` takes no new file" in err
+        assert "No such file" not in err
+
+    def test_a_folder(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        code = main(["check", FIG9, FIG9_MAP, "-o", str(tmp_path)])
+        assert code == 2
+        assert f"cannot write `{tmp_path}`: it is a folder" in capsys.readouterr().err
+        assert list(tmp_path.iterdir()) == []
+
+    def test_a_missing_folder(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+        out = tmp_path / "reports" / "today" / "r.json"
+        code = main(["check", FIG9, FIG9_MAP, "-o", str(out)])
+        assert code == 2
+        err = capsys.readouterr().err
+        assert f"cannot write `{out}`: the folder `{out.parent}` does not exist" in err
+
+    @pytest.mark.parametrize(
+        ("code", "reason"),
+        [
+            (errno.EACCES, "no permission to create a file in"),
+            (errno.EPERM, "no permission to create a file in"),
+            (errno.EROFS, "is on a read-only file system"),
+            (errno.ENOSPC, "no space left on the device"),
+        ],
+    )
+    def test_a_folder_that_refuses_the_file(
+        self, code: int, reason: str, tmp_path: FsPath, monkeypatch: pytest.MonkeyPatch
+    ) -> None:
+        """Root ignores ``chmod``, so the refusal is the kernel's answer, simulated."""
+
+        def refuse(*args: object, **kwargs: object) -> tuple[int, str]:
+            raise OSError(code, os.strerror(code), str(tmp_path / ".r.json.x.tmp"))
+
+        monkeypatch.setattr(sla_sea.atomic.tempfile, "mkstemp", refuse)
+        with pytest.raises(AtomicWriteError) as info:
+            write_atomic(tmp_path / "r.json", "{}")
+        assert reason in str(info.value)
+        assert ".tmp" not in str(info.value)
+
+    def test_a_pipe_is_fed_not_replaced(self, tmp_path: FsPath) -> None:
+        """``-o /dev/stdout`` or a named pipe: written in place, never renamed over."""
+        fifo = tmp_path / "fifo"
+        os.mkfifo(fifo)
+        got: list[bytes] = []
+        # A daemon: should the pipe be renamed over, the reader never returns.
+        reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()), daemon=True)
+        reader.start()
+        write_atomic(fifo, "report\n")
+        reader.join(timeout=10)
+        assert got == [b"report\n"]
+        assert stat.S_ISFIFO(fifo.stat().st_mode)
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo"]
+
+    def test_a_link_keeps_being_a_link(self, tmp_path: FsPath) -> None:
+        real = tmp_path / "store" / "report.json"
+        real.parent.mkdir()
+        real.write_text("old\n", encoding="utf-8")
+        link = tmp_path / "report.json"
+        link.symlink_to(real)
+        write_atomic(link, "new\n")
+        assert link.is_symlink()
+        assert real.read_text(encoding="utf-8") == "new\n"

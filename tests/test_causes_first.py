@@ -66,6 +66,113 @@ class TestCauseFirst:
         assert [d.code for d in exc.value.diagnostics] == ["E105", "E103"]
 
 
+FIG9_FULL = (FsPath(__file__).resolve().parents[1] / "examples/fig9/model.yaml").read_text(
+    encoding="utf-8"
+)
+
+
+def model_errors(old: str, new: str) -> tuple[Diagnostic, ...]:
+    """The errors of Fig. 9's model with ``old`` replaced by ``new`` (line 14: `A.t -> C.a`)."""
+    assert old in FIG9_FULL
+    with pytest.raises(LoadError) as exc:
+        load_sla_text(FIG9_FULL.replace(old, new), "typo.yaml")
+    return exc.value.diagnostics
+
+
+#: The two constraints of Fig. 9 use the hop `A -> C`, at lines 21 and 24.
+BOTH_HOPS = (
+    "the hop `A -> C` at line 21 needs this dataflow",
+    "the hop `A -> C` at line 24 needs this dataflow",
+)
+
+
+class TestConsequencesAreNotes:
+    """One mistake, one error: what it leaves unresolved is a note on it."""
+
+    def test_misspelt_model_in_a_dataflow(self) -> None:
+        """`Aa.t -> C.a`: E201 with "did you mean `A`?", and no E209 for the paths `A -> C`."""
+        (d,) = model_errors("  - A.t -> C.a", "  - Aa.t -> C.a")
+        assert (d.code, d.message) == ("E201", "unknown model `Aa` in dataflow `Aa.t -> C.a`")
+        assert d.help == "did you mean `A`?"
+        assert d.notes == BOTH_HOPS
+
+    def test_unknown_model_without_a_suggestion(self) -> None:
+        """`Zzq.t -> C.a` names no model like `A`, but it is the only dataflow into `C.a`."""
+        (d,) = model_errors("  - A.t -> C.a", "  - Zzq.t -> C.a")
+        assert (d.code, d.help, d.notes) == ("E201", "declare it under `models`", BOTH_HOPS)
+
+    def test_misspelt_consumer(self) -> None:
+        (d,) = model_errors("  - A.t -> C.a", "  - A.t -> Cc.a")
+        assert (d.code, d.help, d.notes) == ("E201", "did you mean `C`?", BOTH_HOPS)
+
+    @pytest.mark.parametrize(
+        ("new", "message"),
+        [
+            ("  - A.tt -> C.a", "model `A` has no output port `tt`"),
+            ("  - A.t -> C.aa", "model `C` has no input port `aa`"),
+        ],
+    )
+    def test_misspelt_port(self, new: str, message: str) -> None:
+        """A bad port used to leave the paths silently unchecked: now they are named."""
+        (d,) = model_errors("  - A.t -> C.a", new)
+        assert (d.code, d.message, d.notes) == ("E202", message, BOTH_HOPS)
+
+    def test_path_given_as_a_list_of_dataflows(self) -> None:
+        """`latency: [A.t -> C.a]` after a broken `Aa.t -> C.a`: a note, not an E209."""
+        text = FIG9_FULL.replace("  - A.t -> C.a", "  - Aa.t -> C.a").replace(
+            "    latency: A -> C", "    latency: [A.t -> C.a]"
+        )
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "typo.yaml")
+        (d,) = exc.value.diagnostics
+        assert d.notes == (BOTH_HOPS[0], "the hop `A.t -> C.a` at line 24 needs this dataflow")
+
+    def test_the_same_unknown_name_is_one_error(self) -> None:
+        """`A` declared as `Aa`: the dataflow and both paths name `A`; one E201."""
+        (d,) = model_errors("  A: {period: 10", "  Aa: {period: 10")
+        assert (d.code, d.message) == ("E201", "unknown model `A` in dataflow `A.t -> C.a`")
+        assert d.help == "did you mean `Aa`?"
+        assert d.notes == (
+            "the same name is written at line 21 too",
+            "the same name is written at line 24 too",
+        )
+
+    def test_a_model_whose_ports_cannot_be_read(self) -> None:
+        """`outputs: 5`: what uses `A`'s ports is named as not checked yet."""
+        (d,) = model_errors("  A: {period: 10, outputs: [t]}", "  A: {period: 10, outputs: 5}")
+        assert (d.code, d.message) == (
+            "E104",
+            "`outputs` of `A` must be a list, not the integer `5`",
+        )
+        assert d.notes == (
+            "the dataflow `A.t -> C.a` is not checked until then",
+            "the path `A -> C` at line 21 is not checked until then",
+            "the path `A -> C` at line 24 is not checked until then",
+        )
+
+    def test_many_consequences_are_counted(self) -> None:
+        """Beyond five, one note counts the rest."""
+        extra = "".join(f"  - {{name: l{i}, latency: A -> C, max: 10}}\n" for i in range(5))
+        text = FIG9_FULL.replace("  - A.t -> C.a", "  - Aa.t -> C.a") + extra
+        with pytest.raises(LoadError) as exc:
+            load_sla_text(text, "typo.yaml")
+        (d,) = exc.value.diagnostics
+        assert len(d.notes) == 6
+        assert d.notes[-1] == "and 2 more places like these"
+
+    def test_a_processor_entry_that_cannot_be_read(self) -> None:
+        """`lp2: {models: [C]}`: its error explains that `C` is unmapped (no E213)."""
+        diags = mapping_errors(
+            "sea: s\nprocessors:\n  lp1: [A, B]\n  lp2: {models: [controller]}\n"
+        )
+        assert [d.code for d in diags] == ["E105", "E103"]
+        assert diags[1].notes == ("`controller` is not mapped to a processor",)
+
+    def test_misspelt_coincidence_consumer_once(self) -> None:
+        (d,) = model_errors("    coincidence: C", "    coincidence: Cc")
+        assert (d.code, d.help) == ("E201", "did you mean `C`?")
+
+
 UNWIRED = """
 sla: x
 time_unit: ms

@@ -23,6 +23,7 @@ The steady window is the lcm of the path's periods.
 from __future__ import annotations
 
 import json
+from pathlib import Path as FsPath
 
 import pytest
 
@@ -259,6 +260,30 @@ class TestReports:
         assert data["chains"][0]["max_reaction_time"] == 25
         assert check_main([str(model), str(mapping), "--chains", "B -> A"]) == 2
         assert "E209" in capsys.readouterr().err
+
+
+class TestTwoMeasures:
+    """A latency of 0..0 beside a data age of 20: the report says why both hold."""
+
+    def test_the_line_that_explains_them(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """Fig. 9, partition 2: A runs before C on lp1 (timestep 10), so `A -> C` has latency 0;
+        C@0's output stands until C@10 writes at 10 + 10: data age 0 + 10 + 10 = 20."""
+        fig9 = str(FsPath(__file__).resolve().parent.parent / "examples" / "fig9") + "/"
+        assert check_main([fig9 + "model.yaml", fig9 + "partition-2.yaml", "--no-color"]) == 1
+        lines = capsys.readouterr().out.splitlines()
+        assert lines[-1] == (
+            "  latency 0..0 but max data age 20 (`age`): the latency ends when the last model "
+            "reads the data, the data age when that model's output is overwritten: 0 + 10 "
+            "(period of `C`) + 10 (its processor's timestep) = 20; see docs/semantics.md, section 8"
+        )
+
+    def test_no_line_when_the_latency_is_not_zero(
+        self, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Partition 1: `A -> C` crosses processors (latency 10), nothing to explain."""
+        fig9 = str(FsPath(__file__).resolve().parent.parent / "examples" / "fig9") + "/"
+        assert check_main([fig9 + "model.yaml", fig9 + "partition-1.yaml", "--no-color"]) == 0
+        assert "latency 0..0 but" not in capsys.readouterr().out
 
 
 class TestPhaseLoading:

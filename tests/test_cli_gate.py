@@ -67,6 +67,37 @@ class TestExitCodes:
         code, out, _ = run(capsys, MODEL, P2, str(bad))
         assert (code, out.splitlines()[-1]) == (2, f"ERROR: {bad}: 1 input error")
 
+    def test_a_broken_model_is_named_first(
+        self, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
+    ) -> None:
+        """The summary names the model file and says the mappings were not checked."""
+        typo = tmp_path / "typo.yaml"
+        typo.write_text((ROOT / MODEL).read_text().replace("  - A.t -> C.a", "  - Aa.t -> C.a"))
+        code, out, _ = run(capsys, str(typo), P1)
+        assert (code, out.splitlines()[-1]) == (
+            2,
+            f"ERROR: {typo}: 1 input error in the model file; {P1} not checked",
+        )
+        code, out, _ = run(capsys, str(typo), P1, P2, "-q")
+        assert (code, out) == (
+            2,
+            f"ERROR: {typo}: 1 input error in the model file; 2 mappings not checked: {P1}, {P2}\n",
+        )
+
+    @pytest.mark.parametrize("fmt", ["html", "json", "junit", "sarif", "github", "text"])
+    def test_output_file_and_input_errors(
+        self, fmt: str, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
+    ) -> None:
+        """`--format html -o r.html` (any format): the located errors on stderr too."""
+        typo = tmp_path / "typo.yaml"
+        typo.write_text((ROOT / MODEL).read_text().replace("  - A.t -> C.a", "  - Aa.t -> C.a"))
+        code, out, err = run(capsys, str(typo), P1, "--format", fmt, "-o", str(tmp_path / "r"))
+        assert (code, out) == (2, "")
+        assert err.startswith("error[E201]: unknown model `Aa` in dataflow `Aa.t -> C.a`\n")
+        assert f"  --> {typo}:14:5\n" in err
+        assert "= help: did you mean `A`?" in err
+        assert err.endswith(f"ERROR: {typo}: 1 input error in the model file; {P1} not checked\n")
+
     def test_strict_fails_on_warnings(
         self, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
     ) -> None:
@@ -91,10 +122,13 @@ class TestOutput:
     def test_output_file_gets_report_terminal_gets_summary(
         self, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
     ) -> None:
-        """-o writes the JUnit report to the file and only the summaries to stdout."""
+        """-o writes the JUnit report to the file and only the summaries to the terminal.
+
+        They go to stderr: stdout carries nothing but a result.
+        """
         target = tmp_path / "report.xml"
-        code, out, _ = run(capsys, MODEL, P1, P2, "--format", "junit", "-o", str(target))
-        assert (code, out) == (1, f"{SUMMARY1}\n{SUMMARY2}\n")
+        code, out, err = run(capsys, MODEL, P1, P2, "--format", "junit", "-o", str(target))
+        assert (code, out, err) == (1, "", f"{SUMMARY1}\n{SUMMARY2}\n")
         root = ET.fromstring(target.read_text())
         assert root.get("failures") == "1"
 

@@ -105,7 +105,8 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     (["plot", FIG9, FIG9_P2, "-o", "timeline.txt"], "timeline.txt"),
     (["plot", FIG9, FIG9_P2], "--output"),
     # sla import
-    (["import", OSP], "--output"),
+    # without -o the model file goes to stdout (a result, not a usage error)
+    (["import", OSP, "--mapping-out", "/nonexistent-dir/m.yaml"], "/nonexistent-dir/m.yaml"),
     (["import", OSP, "-o", "/nonexistent-dir/model.yaml"], "/nonexistent-dir/model.yaml"),
     (["import", "no-such-config.xml", "-o", "x.yaml"], "no-such-config.xml"),
     (["import", FIG9, "-o", "x.yaml"], "model.yaml"),

@@ -5,7 +5,10 @@ line, ``# exit N`` states the exit code, ``$ cd DIR`` changes folder), each
 followed by the lines it prints. The command runs (in-process, from a scratch
 folder where ``examples/`` is the repository's) and its output must be the
 sample, where a line ``...`` stands for any number of lines, a line ending in
-``...`` for any end of line, and a duration ``1.93 s`` for any duration. A
+``...`` for any end of line, and a duration ``1.93 s`` for any duration. The
+sample is the terminal: what the command writes to stdout and to stderr, in the
+order written, unless the command redirects a stream (``> FILE`` sends stdout to
+the file, ``2>/dev/null`` drops stderr), as a shell would. A
 command shown without output must still exit 0 or 1 (or its ``# exit N``)
 without a traceback; so must every ``sla`` line of the ``sh`` blocks whose files
 exist (``bash`` blocks, such as the mosaik runs, are not run here).
@@ -13,7 +16,9 @@ exist (``bash`` blocks, such as the mosaik runs, are not run here).
 
 from __future__ import annotations
 
+import contextlib
 import glob
+import io
 import os
 import re
 import shlex
@@ -102,13 +107,45 @@ def matches(expected: list[str], actual: list[str]) -> bool:
     return re.fullmatch(regex, "".join(f"{a}\n" for a in actual)) is not None
 
 
-def _argv(sample: Sample, scratch: FsPath) -> list[str]:
+@dataclass(frozen=True)
+class Streams:
+    """Where a sample's command sends its streams: ``> FILE``, ``2>/dev/null``."""
+
+    stdout_file: str | None = None
+    stderr_shown: bool = True
+
+
+def _argv(sample: Sample, scratch: FsPath) -> tuple[list[str], Streams]:
     words = shlex.split(sample.command.replace("/tmp/", f"{scratch}/"))
     argv = words[1:] if words[0] == "sla" else ["check", *words[1:]]
     expanded: list[str] = []
-    for w in argv:
-        expanded += sorted(glob.glob(w)) if "*" in w else [w]
-    return expanded
+    stdout_file: str | None = None
+    stderr_shown = True
+    i = 0
+    while i < len(argv):
+        w = argv[i]
+        i += 1
+        if w == ">":
+            stdout_file, i = argv[i], i + 1
+        elif w.startswith(">"):
+            stdout_file = w[1:]
+        elif w == "2>/dev/null":
+            stderr_shown = False
+        else:
+            expanded += sorted(glob.glob(w)) if "*" in w else [w]
+    return expanded, Streams(stdout_file, stderr_shown)
+
+
+def run_sample(argv: list[str], streams: Streams) -> tuple[int, str, str]:
+    """``(exit code, what the terminal shows, what was dropped)``, as a shell runs it."""
+    terminal, file_out, dropped = io.StringIO(), io.StringIO(), io.StringIO()
+    out = file_out if streams.stdout_file else terminal
+    err = terminal if streams.stderr_shown else dropped
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    if streams.stdout_file:
+        FsPath(streams.stdout_file).write_text(file_out.getvalue(), encoding="utf-8")
+    return code, terminal.getvalue(), dropped.getvalue() + file_out.getvalue()
 
 
 @pytest.fixture(scope="module")
@@ -136,18 +173,26 @@ def test_sample_is_what_the_tool_prints(
     monkeypatch.chdir(scratch / sample.cwd)
     monkeypatch.delenv("GITHUB_ACTIONS", raising=False)
     monkeypatch.setenv("NO_COLOR", "1")
-    argv = _argv(sample, scratch)
+    argv, streams = _argv(sample, scratch)
     inputs = [a for a in argv if a.endswith(".yaml") and not a.startswith(str(scratch))]
     if not sample.shown and not all(os.path.exists(a) for a in inputs):
         pytest.skip("placeholder file names (model.yaml, mapping.yaml)")
-    code = main(argv)
+    code, shown, dropped = run_sample(argv, streams)
     out = capsys.readouterr()
-    assert "Traceback" not in out.out + out.err
+    assert "Traceback" not in out.out + out.err + shown + dropped
     assert code == sample.exit_code if sample.exit_code is not None else code in (0, 1)
     if sample.shown:
         expected = [line.replace("/tmp/", f"{scratch}/") for line in sample.expected]
-        actual = out.out.splitlines()
+        actual = shown.splitlines()
         assert matches(expected, actual), "\n".join(actual)
+
+
+def test_redirections(tmp_path: FsPath) -> None:
+    """``> FILE`` takes stdout off the terminal; ``2>/dev/null`` drops stderr."""
+    sample = Sample("x", ".", "sla-check a.yaml b.yaml > /tmp/r.txt 2>/dev/null", (), 0, False)
+    argv, streams = _argv(sample, tmp_path)
+    assert argv == ["check", "a.yaml", "b.yaml"]
+    assert streams == Streams(f"{tmp_path}/r.txt", stderr_shown=False)
 
 
 def test_matching_rules() -> None:

@@ -98,5 +98,5 @@ def test_the_import_writes_ecos_sea(tmp_path: Path) -> None:
         check=False,
     )
     assert run.returncode == 0, run.stderr
-    assert "(master: ecos, base step 0.01 s)" in run.stdout
+    assert "(master: ecos, base step 0.01 s)" in run.stderr  # the summary: stderr
     assert "sensor: {order: [sensor], timestep: 10}" in (tmp_path / "ecos.yaml").read_text()

@@ -281,7 +281,9 @@ class TestRrosaceFmus:
         python_out = capsys.readouterr().out
         assert cli_main(["simulate", *args, *models, *fmus]) == 0
         fmu_out = capsys.readouterr().out
-        assert fmu_out == python_out
+        # The header says that FMUs ran; the figures are the same, line for line.
+        assert "; 15 of 15 models as FMUs from `--fmus " in fmu_out.splitlines()[0]
+        assert fmu_out.splitlines()[1:] == python_out.splitlines()[1:]
         assert fmu_out.count(" met (") == 4
 
 
@@ -376,6 +378,32 @@ class TestExitPaths:
             "install it with `pip install 'sla_sea[fmi]'`"
         ]
 
+    def test_the_run_says_that_fmus_ran(
+        self, rrosace_fmus: dict[str, Path], capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """`--fmus DIR`: the header names the FMUs, as the `structure:` case does."""
+        folder = str(next(iter(rrosace_fmus.values())).parent)
+        args = [str(EX / "model.yaml"), str(EX / "mappings" / "centralized.yaml")]
+        assert cli_main(["simulate", *args, "--fmus", folder, "--duration", "0.05"]) == 0
+        out, err = capsys.readouterr()
+        assert out == (
+            "simulated 0.05 s of `r-rosace` on `centralized` (1 processor, engine inprocess; "
+            f"15 of 15 models as FMUs from `--fmus {folder}`)\n"
+        )
+        assert err == ""
+
+    def test_a_scenario_needs_a_models_module(
+        self, rrosace_fmus: dict[str, Path], capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """Scenarios come from `--models`: with FMUs alone, `--scenario 1` is refused."""
+        folder = str(next(iter(rrosace_fmus.values())).parent)
+        args = [str(EX / "model.yaml"), str(EX / "mappings" / "centralized.yaml")]
+        assert cli_main(["simulate", *args, "--fmus", folder, "--scenario", "1"]) == 2
+        assert capsys.readouterr().err.endswith(
+            "error: `--scenario 1`: scenarios come from the models module; give `--models FILE` "
+            "(its `SCENARIOS`), or leave `--scenario` out\n"
+        )
+
     def test_model_without_implementation(
         self,
         rrosace_fmus: dict[str, Path],
@@ -413,9 +441,10 @@ class TestOspConfiguration:
         The Python reference: examples/rrosace under `distributed` (one
         processor per model, timestep = its period), which is libcosim's SEA
         here since R-ROSACE's step sizes are harmonic. In process, both run
-        the first 30 s of scenario 1: the response has risen (5.1 s) and
-        settled (8.3 s) well before, so all four figures are measured and met,
-        and the two runs agree on each; on mosaik (slow), all 100 s.
+        the first 30 s of scenario 1: the response has risen (5.1 s) well
+        before, so P3 is measured and met, and P1, P2 and P4, whose windows
+        reach the scenario's end at 100 s, are not measured; the two runs agree
+        on each line. On mosaik (slow), all 100 s: all four measured and met.
         """
         import shutil
 
@@ -433,10 +462,13 @@ class TestOspConfiguration:
         code = cli_main(["simulate", str(osp / "model.yaml"), str(mapping), *models])
         out = capsys.readouterr().out
         assert code == 0
-        assert out.startswith("running 15 model(s) as FMUs named by the model file's")
+        assert out.splitlines()[0].endswith(
+            f"(15 processors, engine {engine}; 15 of 15 models as FMUs named by the model "
+            "file's `structure:`)"
+        )
         reference = [str(EX / "model.yaml"), str(EX / "mappings" / "distributed.yaml")]
         python = ["--models", str(EX / "models.py"), *duration]
         assert cli_main(["simulate", *reference, *python]) == 0
         python_out = capsys.readouterr().out
-        assert out.splitlines()[2:] == python_out.splitlines()[1:]
-        assert out.count(" met (") == 4
+        assert out.splitlines()[1:] == python_out.splitlines()[1:]
+        assert out.count(" met (") == (4 if engine == "mosaik" else 1)

@@ -602,6 +602,86 @@ def test_import_verbose_lists_what_was_ignored(
     assert "period: 10" in text and "- a.y -> b.u" in text
 
 
+_SSD_VERBOSE = """<?xml version="1.0"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" name="v" version="1.0">
+ <ssd:System name="v">
+  <ssd:Elements>
+   <ssd:Component name="src" source="resources/src.fmu">
+    <ssd:ElementGeometry x1="0" y1="0" x2="1" y2="1"/>
+   </ssd:Component>
+   <ssd:Component name="dst" source="resources/dst.fmu">
+    <ssd:Connectors>
+     <ssd:Connector name="u" kind="input"><ssc:Real/>
+      <ssd:ConnectorGeometry x="0" y="0"/></ssd:Connector>
+    </ssd:Connectors>
+    <ssd:Annotations>
+     <ssc:Annotation type="com.opensimulationplatform">
+      <osp:StepSizeHint value="0.05"/></ssc:Annotation>
+     <ssc:Annotation type="org.example.layout"><x/></ssc:Annotation>
+    </ssd:Annotations>
+   </ssd:Component>
+  </ssd:Elements>
+  <ssd:Connections>
+   <ssd:Connection startElement="src" startConnector="y" endElement="dst" endConnector="u"/>
+  </ssd:Connections>
+ </ssd:System>
+ <ssd:Units><ssc:Unit name="m"/></ssd:Units>
+</ssd:SystemStructureDescription>
+"""
+
+
+class TestImportVerbose:
+    """`sla import --verbose` says where the periods came from, what it ignored, what is absent."""
+
+    def test_each_ignored_element_and_the_absent_fmu(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """`src`'s FMU (in the archive) gives its port and its 25 ms step and has one parameter;
+        `dst`'s FMU is absent. Geometry, units and the layout annotation are not timing."""
+        path = _ssp(tmp_path, _SSD_VERBOSE, {"resources/src.fmu": _fmu(_FMU2)})
+        assert main(["import", str(path), "-o", str(tmp_path / "m.yaml"), "--verbose"]) == 0
+        err = capsys.readouterr().err.splitlines()
+        assert err[0] == (
+            "periods: 1 from FMU `DefaultExperiment stepSize`, 1 from SSP OSP annotation"
+        )
+        assert err[1:-1] == [
+            "ignored: `Units` of the SSD (line 26)",
+            f"ignored: 1 parameter variable of `{path}!resources/src.fmu`",
+            "ignored: `ElementGeometry` of component `src` (line 8)",
+            "ignored: annotation `org.example.layout` of component `dst` (line 18)",
+            "ignored: `ConnectorGeometry` of connector `dst.u` (line 13)",
+            "not found: 1 FMU named by `source` (resources/dst.fmu): the connectors come from the"
+            " SSD; the periods and start values of the FMUs are not read",
+        ]
+
+    def test_rrosace_osp(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """The bundled OSP-IS: `StartTime` is ignored; the 15 FMUs it names are not shipped."""
+        config = str(EX / "rrosace-osp/OspSystemStructure.xml")
+        assert main(["import", config, "--verbose"]) == 0
+        err = capsys.readouterr().err.splitlines()
+        assert err[:2] == [
+            "periods: 15 from OSP `stepSize`",
+            "ignored: `StartTime` 0.0 (line 5): the SLA's time starts at 0",
+        ]
+        assert err[2].startswith(
+            "not found: 15 FMUs named by `source` (fmus/engine.fmu, fmus/elevator.fmu,"
+            " fmus/flight_dynamics.fmu and 12 more): the ports come from the connections"
+        )
+
+    def test_rrosace_ssp(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """The bundled SSD: every element it holds is read; its FMUs are not shipped."""
+        config = str(EX / "rrosace-ssp/SystemStructure.ssd")
+        assert main(["import", config, "--verbose"]) == 0
+        err = capsys.readouterr().err.splitlines()
+        assert err[:2] == [
+            "periods: 15 from SSP OSP annotation",
+            "ignored: nothing (every element read is used)",
+        ]
+        assert err[2].startswith("not found: 15 FMUs named by `source` (resources/engine.fmu,")
+
+
 _SSD_TWO = (
     '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/'
     'SystemStructureDescription" name="t" version="1.0"><ssd:System name="t"><ssd:Elements>\n'

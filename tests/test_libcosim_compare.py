@@ -275,7 +275,9 @@ class TestStructureFmus:
             ]
         )
         assert code == 0
-        assert "running 2 model(s) as FMUs" in capsys.readouterr().out
+        assert "; 2 of 2 models as FMUs named by the model file's `structure:`)" in (
+            capsys.readouterr().out.splitlines()[0]
+        )
         rows = trace.read_text().splitlines()
         assert rows[0] == "t,q.fwd0,q.fwd3"
         by_t = {round(float(r.split(",")[0]) * 1000): r.split(",")[1:] for r in rows[1:]}

@@ -15,11 +15,11 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.analysis.checker import check
+from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
-from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
+from sla_sea.loader import LoadLimits, load_sea, load_sea_text, load_sla, load_sla_text
 from tests.fuzz.harness import deadline
 
 ROOT = FsPath(__file__).resolve().parents[1]
@@ -251,6 +251,61 @@ class TestAstronomicalHyperperiod:
         code, doc = _cli_json(capsys, str(FIG9), str(FIG9_MAP), "--max-instances", "0")
         assert code == 2
         assert {d["code"] for d in doc["diagnostics"]} == {"E304"}  # type: ignore[attr-defined]
+
+
+RROSACE = ROOT / "examples/rrosace/model.yaml"
+DISTRIBUTED = ROOT / "examples/rrosace/mappings/distributed.yaml"
+
+
+class TestRefusedConstraintsAreCounted:
+    """`--max-instances 1` on R-ROSACE's `distributed`: 16 constraints, and the counts say 16."""
+
+    def test_summary_counts_add_up(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """10 coincidences are violated (each needs 1 instance of its 20 ms MON), 2 latency
+        constraints hold (5 ms hops into a 5 ms consumer: 1 instance), and the 4 whose paths
+        reach from 5 ms models through 20 ms FCCs need lcm(5, 10, 20) / 5 = 4 instances."""
+        code = main(["check", str(RROSACE), str(DISTRIBUTED), "--max-instances", "1"])
+        out = capsys.readouterr().out
+        assert code == 2
+        assert out.splitlines()[0] == (
+            "FAIL: r-rosace on distributed: 10 violated, 2 hold, 4 not analysed (E304)"
+        )
+
+    def test_help_gives_the_limit_it_needs(self) -> None:
+        """R-ROSACE's periods are harmonic: the help raises the limit to 4, nothing else."""
+        sla = load_sla(str(RROSACE))
+        sea = load_sea(str(DISTRIBUTED), sla)
+        report = check(sla, sea, options=CheckOptions(max_instances=1))
+        refused = [d for d in report.diagnostics if d.code == "E304"]
+        assert len(refused) == 4
+        for d in refused:
+            assert d.help == "raise the limit to what it needs: `--max-instances 4`"
+            (note,) = d.notes
+            # (5, 10, 20) through a filter, (5, 20) from the FCC straight to the cables.
+            assert note.startswith("the window is the lcm of the periods involved (5, ")
+            assert note.endswith("20): 20, which holds 4 instances of period 5")
+
+    def test_the_limit_it_names_is_enough(self) -> None:
+        sla = load_sla(str(RROSACE))
+        sea = load_sea(str(DISTRIBUTED), sla)
+        report = check(sla, sea, options=CheckOptions(max_instances=4))
+        assert not [d for d in report.diagnostics if d.code == "E304"]
+        assert len(report.constraints) == 16
+
+    def test_non_harmonic_periods_are_proposed_only_when_they_are_not(self) -> None:
+        """A (7) -> B (11): the window 77 holds 7 instances of B; harmonic periods would help."""
+        model = (
+            "sla: x\ntime_unit: ms\nmodels:\n  A: {period: 7, outputs: [t]}\n"
+            "  B: {period: 11, inputs: [a]}\ndataflows: [A.t -> B.a]\n"
+            "constraints: [{name: c, latency: A -> B, max: 50}]\n"
+        )
+        sla = load_sla_text(model, "m.yaml")
+        sea = load_sea_text("sea: s\nprocessors: {lp1: [A], lp2: [B]}\n", sla, "p.yaml")
+        (d,) = [d for d in check(sla, sea, options=CheckOptions(max_instances=5)).diagnostics
+                if d.code == "E304"]
+        assert d.help is not None
+        assert d.help.startswith("raise the limit to what it needs: `--max-instances 7`; or make")
+        assert "harmonic" in d.help
 
 
 def mesh(width: int = 10, layers: int = 10, split: str | None = None) -> tuple[str, str]:

@@ -170,7 +170,7 @@ def _base(text: str) -> object:
 class TestImport:
     def test_ecos_mapping_and_summary(self, tmp_path: Path) -> None:
         ssd = _ssd(tmp_path, {"p": 50, "c": 20})
-        code, out, err = _import(
+        code, _, err = _import(
             str(ssd),
             "-o",
             str(tmp_path / "m.yaml"),
@@ -182,7 +182,7 @@ class TestImport:
             "0.01",
         )
         assert code == 0
-        assert "(master: ecos, base step 0.01 s)" in out
+        assert "(master: ecos, base step 0.01 s)" in err  # the summary is a person's: stderr
         assert "warning[W410]: `p.stamp -> c.in0` reads values from its consumer's future" in err
         mapping = (tmp_path / "s.yaml").read_text()
         assert "p: {order: [p], timestep: 10}" in mapping and "exchange" not in mapping
@@ -191,11 +191,11 @@ class TestImport:
 
     def test_the_default_is_named(self, tmp_path: Path) -> None:
         ssd = _ssd(tmp_path, {"p": 50, "c": 20}, base=10)
-        code, out, _ = _import(str(ssd), "-o", str(tmp_path / "m.yaml"))
+        code, _, err = _import(str(ssd), "-o", str(tmp_path / "m.yaml"))
         assert code == 0
-        assert "(master: libcosim (the default for SSP with `osp:FixedStepAlgorithm`)" in out
-        code, out, _ = _import(str(_ssd(tmp_path, {"p": 50})), "-o", str(tmp_path / "m.yaml"))
-        assert "(no master: one processor per component at its period" in out
+        assert "(master: libcosim (the default for SSP with `osp:FixedStepAlgorithm`)" in err
+        code, _, err = _import(str(_ssd(tmp_path, {"p": 50})), "-o", str(tmp_path / "m.yaml"))
+        assert "(no master: one processor per component at its period" in err
 
     def test_fmpy_writes_initial_zero(self, tmp_path: Path) -> None:
         ssd = _ssd(tmp_path, {"p": 50, "c": 20})

@@ -266,6 +266,49 @@ class TestEvaluate:
         assert m.overshoot == 0.0
         assert m.steady_state_error == pytest.approx(0.0)
 
+    def test_a_short_record_measures_only_what_it_determines(self) -> None:
+        """20 s of a 60 s scenario, tau = 4 s: the rise (8.8 s) is final, the rest is not.
+
+        The rise time 4 ln 9 = 8.79 s breaks P3 (<= 6 s): a measured failure
+        fails the run. The peak, the settling and the mean of the last 10 s
+        (50-60 s) can still change: unmeasured, with the window each needs.
+        """
+        times, values = first_order(4.0, 20.0)
+        scenario = Scenario(1, "vz", "", 60.0, "fd.vz", 0.0, 1.0, requirements=self.REQS)
+        m = evaluate(scenario, times, values, until=20.0)
+        assert m.rise_time == pytest.approx(4.0 * math.log(9.0), abs=2e-3)
+        assert (m.overshoot, m.settling_time, m.steady_state_error) == (None, None, None)
+        assert dict(m.unmeasured) == {
+            "overshoot": (0.0, 60.0),
+            "settling_time": (0.0, 60.0),
+            "steady_state_error": (50.0, 60.0),
+        }
+        assert m.verdicts is not None
+        assert [(v.requirement.name, v.passed, v.needs) for v in m.verdicts] == [
+            ("P1", None, (0.0, 60.0)),
+            ("P2", None, (0.0, 60.0)),
+            ("P3", False, None),
+            ("P4", None, (50.0, 60.0)),
+        ]
+        assert m.passed is False
+
+    def test_a_record_before_the_rise_decides_nothing(self) -> None:
+        times, values = first_order(4.0, 2.0)
+        scenario = Scenario(1, "vz", "", 60.0, "fd.vz", 0.0, 1.0, requirements=self.REQS)
+        m = evaluate(scenario, times, values)
+        assert "rise_time" in m.unmeasured
+        assert m.verdicts is not None
+        assert all(v.passed is None for v in m.verdicts)
+        assert m.passed is True  # nothing measured fails
+
+    def test_a_longer_record_measures_the_scenario_window(self) -> None:
+        """A 90 s record of a 60 s scenario: P4 averages 50-60 s, not the record's 80-90 s."""
+        times, values = first_order(1.0, 90.0)
+        values = [v + (1.0 if t > 60.0 else 0.0) for t, v in zip(times, values, strict=True)]
+        m = evaluate(Scenario(1, "x", "", 60.0, "m.y", 0.0, 1.0), times, values)
+        assert m.steady_state_error == pytest.approx(0.0, abs=1e-6)
+        assert not m.unmeasured
+
     def test_empty_window(self) -> None:
         """A window with no sample is an error."""
         scenario = Scenario(3, "h", "", 10.0, "m.y", 0.0, 1.0, step_time=50.0)

@@ -203,8 +203,51 @@ class TestScenario1:
         assert rows[0] == ["t", "flight_dynamics.vz", "vz_filter.vz_f"]
         assert len(rows) == 1 + 20 * 200
         assert rows[2][0] == "0.005"
-        # After 20 s, Vz has settled within the +-5 % band: every requirement holds.
+        # 20 s of a 100 s scenario: P3 (risen by 5.18 s) is measured and met; P1, P2 and P4
+        # need the samples up to 100 s, so they are not measured and cannot fail the run.
         assert code == 0
+        assert out.count("not measured: needs") == 3
+
+    def test_a_short_run_measures_what_it_covers(self, capsys: pytest.CaptureFixture[str]) -> None:
+        """`--duration 10`: P3 met; P1, P2 (0-100 s) and P4 (90-100 s) not measured; exit 0.
+
+        Before, P4 was the mean of 0-10 s against the command (-49.86 %) and
+        failed the run, P1 "met" although Vz may leave the band after 10 s.
+        """
+        argv = ["simulate", MODEL, mapping("centralized"), "--models", str(EX / "models.py")]
+        code = main([*argv, "--scenario", "1", "--duration", "10"])
+        out, err = capsys.readouterr()
+        assert code == 0
+        assert out.splitlines() == [
+            "simulated 10 s of `r-rosace` on `centralized` (1 processor, engine inprocess)",
+            "scenario 1 (vz-step, 100 s): COMMANDED mode, Vz_c = +2.5 m/s (a descent) from t = 0",
+            "signal `flight_dynamics.vz`: 0.0 -> 2.5",
+            "  P1 settling time (+-5 %)     n/a          not measured: needs 0-100 s "
+            "(settling time (+-5 %) <= 10 s)",
+            "  P2 overshoot                 n/a          not measured: needs 0-100 s "
+            "(overshoot <= 10 %)",
+            "  P3 rise time (10-90 %)       5.18 s       met (rise time (10-90 %) <= 6 s)",
+            "  P4 steady-state error        n/a          not measured: needs 90-100 s "
+            "(|steady-state error| <= 5 %)",
+            "1 of 4 requirements measured, all met; the others need a run to 100 s",
+        ]
+        assert err == (
+            "warning: the run (10 s) is shorter than scenario 1 (100 s): a requirement whose "
+            "window it does not cover is not measured; leave `--duration` out to run the whole "
+            "scenario\n"
+        )
+
+    def test_a_run_before_the_rise_measures_nothing(
+        self, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """2 s: Vz has not reached 90 % yet, so not even P3 is measured; exit 0, said so."""
+        argv = ["simulate", MODEL, mapping("centralized"), "--models", str(EX / "models.py")]
+        assert main([*argv, "--duration", "2"]) == 0
+        out = capsys.readouterr().out
+        assert out.count("not measured: needs 0-100 s") == 3
+        assert out.splitlines()[-1] == (
+            "no requirement measured: the run is shorter than their windows"
+        )
 
     def test_trace_defaults_to_every_output(
         self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]

@@ -581,7 +581,7 @@ SCENARIOS: Final[dict[int, Scenario]] = {
     1: Scenario(
         number=1,
         name="vz-step",
-        description="COMMANDED mode, Vz_c = +2.5 m/s (a descent) from t = 0; 100 s",
+        description="COMMANDED mode, Vz_c = +2.5 m/s (a descent) from t = 0",
         duration=100.0,
         signal="flight_dynamics.vz",
         start=VZ_EQ,
@@ -591,7 +591,7 @@ SCENARIOS: Final[dict[int, Scenario]] = {
     2: Scenario(
         number=2,
         name="va-step",
-        description="COMMANDED mode, Vz_c = 0, Va_c = 235 m/s from t = 0; 60 s",
+        description="COMMANDED mode, Vz_c = 0, Va_c = 235 m/s from t = 0",
         duration=60.0,
         signal="flight_dynamics.va",
         start=VA_EQ,
@@ -602,7 +602,7 @@ SCENARIOS: Final[dict[int, Scenario]] = {
         name="altitude-step",
         description=(
             "ALTITUDE_HOLD mode, Vz_c = -2.5 m/s; h_c = 10000 m, then 11000 m from "
-            "t = 50 s (the FCU run at t = 50 s already outputs 11000); 600 s"
+            "t = 50 s (the FCU run at t = 50 s already outputs 11000)"
         ),
         duration=600.0,
         signal="flight_dynamics.h",
@@ -617,7 +617,7 @@ SCENARIOS: Final[dict[int, Scenario]] = {
             "ALTITUDE_HOLD mode, Vz_c = -2.5 m/s; h_c = 10500 m at 50 s, 11000 m at "
             "350 s, 11500 m at 650 s, 8000 m at 950 s. The paper gives no timing: "
             "this timing is our choice. Measured: the last step, "
-            "11500 -> 8000 m, from 950 s; 2500 s"
+            "11500 -> 8000 m, from 950 s"
         ),
         duration=2500.0,
         signal="flight_dynamics.h",

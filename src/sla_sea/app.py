@@ -133,7 +133,8 @@ def run_check(
         sla = load_sla_text(text, file, limits=limits, master=master)
     except LoadError as exc:
         sources.update(exc.sources)
-        return [Outcome(model, m, None, exc.diagnostics) for m in labels], sources
+        failed = [Outcome(model, m, None, exc.diagnostics, model_failed=True) for m in labels]
+        return failed, sources
     sources.update(sla.sources)
     if not mappings:
         return [_master_outcome(model, sla, options)], sources

@@ -30,6 +30,8 @@ class Outcome:
     errors: tuple[Diagnostic, ...] = ()
     #: ``sla-check --chains``: (path label, figures) of the paths asked for.
     chains: tuple[tuple[str, ChainMetrics], ...] = ()
+    #: The model file itself failed to load: the mapping was not even read.
+    model_failed: bool = False
 
     @property
     def diagnostics(self) -> tuple[Diagnostic, ...]:

@@ -220,8 +220,16 @@ def solve_milp(
                 # cvxpy would raise "solver failed": it is the time limit.
                 bound = _bound(name, raw, None)
                 seconds = time.perf_counter() - t0
+                native = str(raw.get("scip_status"))
                 return MilpOutcome(
-                    "user_limit", None, None, None, seconds, bound=_shift(bound, milp)
+                    "user_limit",
+                    None,
+                    None,
+                    None,
+                    seconds,
+                    bound=_shift(bound, milp),
+                    native=native,
+                    timed_out=native == "timelimit",
                 )
             prob.unpack_results(raw, chain, inverse)
     except KeyboardInterrupt:
@@ -235,7 +243,15 @@ def _outcome(  # noqa: PLR0917 - the pieces of one solve, unpacked once
     milp: Milp, prob: Any, parts: list[Any], raw: Any, name: str, seconds: float, cp: Any, np: Any
 ) -> MilpOutcome:
     info = prob.solver_stats.extra_stats if prob.solver_stats else None
+    native = str(raw.get("scip_status", "")) if isinstance(raw, dict) else ""
     status = _status(cp, str(prob.status))
+    if native == "gaplimit":
+        # SCIP stopped at the relative gap it was given: "optimal" as HiGHS says
+        # it at its `mip_rel_gap`, not a time limit (cvxpy calls it inaccurate).
+        status = SolveStatus.OPTIMAL
+    # The time limit is the only limit HiGHS is given; SCIP says which it hit.
+    timed_out = native == "timelimit" if name == "SCIP" else status is SolveStatus.LIMIT
+    native = native or str(prob.status)
     bound = _shift(_bound(name, raw, info), milp)
     has_solution = status in (SolveStatus.OPTIMAL, SolveStatus.LIMIT) and all(
         v.value is not None for _, v, _ in parts
@@ -244,7 +260,9 @@ def _outcome(  # noqa: PLR0917 - the pieces of one solve, unpacked once
         # HiGHS stops at the time limit with or without an incumbent.
         has_solution = getattr(info, "primal_solution_status", 2) == 2
     if not has_solution:
-        return MilpOutcome(status.value, None, None, None, seconds, bound=bound)
+        return MilpOutcome(
+            status.value, None, None, None, seconds, bound=bound, native=native, timed_out=timed_out
+        )
     full = np.zeros(len(milp.names))
     for _, v, ix in parts:
         full[ix] = np.asarray(v.value).ravel()
@@ -256,4 +274,13 @@ def _outcome(  # noqa: PLR0917 - the pieces of one solve, unpacked once
         gap = max(0.0, objective - bound) / max(abs(objective), 1e-9)
     elif status is SolveStatus.OPTIMAL:
         gap = 0.0
-    return MilpOutcome(status.value, values, objective, gap, seconds, bound=bound)
+    return MilpOutcome(
+        status.value,
+        values,
+        objective,
+        gap,
+        seconds,
+        bound=bound,
+        native=native,
+        timed_out=timed_out,
+    )

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from fractions import Fraction
 from math import lcm
 from typing import Any
@@ -132,7 +133,10 @@ def solve_cpsat(
         code = solver.Solve(model)
     except KeyboardInterrupt:
         return MilpOutcome("interrupted", None, None, None, time.perf_counter() - t0, True)
-    return _outcome(milp, solver, code, xs, scale, cp_model, time.perf_counter() - t0)
+    out = _outcome(milp, solver, code, xs, scale, cp_model, time.perf_counter() - t0)
+    # Without a proof (FEASIBLE, UNKNOWN) CP-SAT stopped at the time it was given.
+    limited = left is not None and code not in (cp_model.OPTIMAL, cp_model.INFEASIBLE)
+    return replace(out, native=str(solver.StatusName(code)), timed_out=limited)
 
 
 def _outcome(  # noqa: PLR0917 - the pieces of one solve, unpacked once
@@ -150,5 +154,6 @@ def _outcome(  # noqa: PLR0917 - the pieces of one solve, unpacked once
     # The integer grid of the continuous variables makes this model a restriction
     # of the MILP (the brute-force property test found optima it cuts off): its
     # "optimal" and its bound prove nothing about the MILP. What it gives is a
-    # feasible point, which the loop verifies like any other.
+    # feasible point, which the loop verifies like any other ("user_limit": no
+    # proof; `native` keeps CP-SAT's own word, `timed_out` whether time ran out).
     return MilpOutcome("user_limit", values, objective, None, secs)

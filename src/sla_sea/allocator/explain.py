@@ -1,11 +1,16 @@
-"""Why no mapping exists: a small conflicting set of constraints *and* options.
+"""Why no mapping exists: every constraint that cannot hold alone, a small conflicting
+set of the others, *and* the options.
 
-Deletion filtering: each SLA constraint is dropped in turn and the rest
-re-solved; if the rest is still infeasible it stays dropped. The same is then
-done with the requirements given as options (each pin, each ``--together`` or
-``--apart`` group, each fixed timestep, the load bound, "exactly N"), so that
-the explanation names the option the user typed (``--apart controller,monitor``)
-beside the constraints. What remains is an irreducible conflicting set.
+First each SLA constraint is tried alone under the options: one that cannot hold
+even alone is a conflict of its own, and all of them are named (with exactly one
+processor per model, every coincidence between models on different processors
+breaks: naming one of ten would hide nine). If the other constraints still
+cannot hold together, deletion filtering finds a minimal set among them: each is
+dropped in turn and the rest re-solved; if the rest is still infeasible it stays
+dropped. The same is then done with the requirements given as options (each
+pin, each ``--together`` or ``--apart`` group, each fixed timestep, the load
+bound, "exactly N"), so that the explanation names the option the user typed
+(``--apart controller,monitor``) beside the constraints.
 """
 
 from __future__ import annotations
@@ -65,32 +70,38 @@ def requirements(opts: AllocationOptions, n_proc: int) -> tuple[Requirement, ...
 
 @dataclass(frozen=True, slots=True)
 class Conflict:
+    #: Every constraint named: those that cannot hold alone, then the joint set.
     constraints: tuple[str, ...]
     options: tuple[str, ...]
     minimal: bool
     #: True when the options conflict even without any SLA constraint.
     structural: bool
+    #: The constraints that cannot hold even alone (each one a conflict of its own).
+    alone: tuple[str, ...] = ()
 
 
 def explain(sla: Sla, opts: AllocationOptions, n_proc: int, feasible: Feasible) -> Conflict:
-    """Deletion filtering over the SLA's constraints, then over the option requirements."""
+    """Each constraint alone, deletion filtering over the rest, then over the options."""
     structural = feasible(opts, ()) is False
-    keep: list[Constraint] = [] if structural else list(sla.constraints)
+    alone: list[Constraint] = []
     minimal = True
-    for c in list(keep):
-        trial = [k for k in keep if k is not c]
-        verdict = feasible(opts, trial)
+    for c in () if structural else sla.constraints:
+        verdict = feasible(opts, [c])
         if verdict is None:
             minimal = False
             break
         if not verdict:
-            keep = trial
+            alone.append(c)
+    rest = [c for c in sla.constraints if c not in alone]
+    keep: list[Constraint] = []
+    if minimal and not structural and (not alone or feasible(opts, rest) is False):
+        keep, minimal = _deletion_filter(opts, rest, feasible)
     named: list[str] = []
     current = opts
     if minimal:
         for req in requirements(opts, n_proc):
             trial_opts = req.drop(current)
-            verdict = feasible(trial_opts, keep)
+            verdict = feasible(trial_opts, [*alone, *keep])
             if verdict is None:
                 minimal = False
                 break
@@ -98,7 +109,28 @@ def explain(sla: Sla, opts: AllocationOptions, n_proc: int, feasible: Feasible) 
                 named.append(req.label)
             else:
                 current = trial_opts
-    return Conflict(tuple(c.name for c in keep), tuple(named), minimal, structural)
+    return Conflict(
+        tuple(c.name for c in (*alone, *keep)),
+        tuple(named),
+        minimal,
+        structural,
+        alone=tuple(c.name for c in alone),
+    )
+
+
+def _deletion_filter(
+    opts: AllocationOptions, constraints: Sequence[Constraint], feasible: Feasible
+) -> tuple[list[Constraint], bool]:
+    """A minimal infeasible subset of ``constraints`` (and whether it was finished in time)."""
+    keep = list(constraints)
+    for c in list(keep):
+        trial = [k for k in keep if k is not c]
+        verdict = feasible(opts, trial)
+        if verdict is None:
+            return keep, False
+        if not verdict:
+            keep = trial
+    return keep, True
 
 
 def phrase(conflict: Conflict, opts: AllocationOptions, n_proc: int) -> str:
@@ -111,14 +143,28 @@ def phrase(conflict: Conflict, opts: AllocationOptions, n_proc: int) -> str:
             "no mapping exists even without the SLA constraints: the processor "
             f"requirements conflict ({with_})"
         )
-    quoted = [f"`{n}`" for n in conflict.constraints]
-    if len(quoted) == 1:
-        head = f"{quoted[0]} cannot hold"
-    elif len(quoted) == 2:
-        head = f"{quoted[0]} and {quoted[1]} cannot both hold"
-    else:
-        head = f"{', '.join(quoted[:-1])} and {quoted[-1]} cannot all hold"
-    text = f"{head} with {with_}"
+    parts: list[str] = []
+    alone = [f"`{n}`" for n in conflict.alone]
+    if len(alone) == 1:
+        parts.append(f"{alone[0]} cannot hold with {with_}, even alone")
+    elif len(alone) == 2:
+        parts.append(f"neither {alone[0]} nor {alone[1]} can hold with {with_}, even alone")
+    elif alone:
+        parts.append(f"{len(alone)} constraints cannot hold with {with_}, not one even alone")
+    joint = [f"`{n}`" for n in conflict.constraints if n not in conflict.alone]
+    if joint:
+        if len(joint) == 1:
+            head = f"{joint[0]} cannot hold"
+        elif len(joint) == 2:
+            head = f"{joint[0]} and {joint[1]} cannot both hold"
+        else:
+            head = f"{_joined(joint)} cannot all hold"
+        parts.append(f"{head} with {with_}")
+    text = "; and ".join(parts)
     if not conflict.minimal:
         text += " (time limit reached: the set may not be minimal)"
     return text
+
+
+def _joined(quoted: list[str]) -> str:
+    return quoted[0] if len(quoted) == 1 else f"{', '.join(quoted[:-1])} and {quoted[-1]}"

@@ -36,3 +36,7 @@ class MilpOutcome:
     message: str = ""
     #: The solver's dual bound on the objective (with ``Milp.constant``), if any.
     bound: float | None = None
+    #: The solver's own word for how it ended (CP-SAT ``OPTIMAL``, SCIP ``gaplimit``...).
+    native: str = ""
+    #: It stopped at the time limit it was given (not at its gap, not by a proof).
+    timed_out: bool = False

@@ -36,6 +36,8 @@ class AllocationResult:
     #: A minimal set of constraints that cannot hold together (when infeasible).
     conflict: tuple[str, ...] = ()
     conflict_minimal: bool = True
+    #: Those of ``conflict`` that cannot hold even alone (each a conflict of its own).
+    conflict_alone: tuple[str, ...] = ()
     #: The options (as typed on the command line) that take part in the conflict.
     conflict_options: tuple[str, ...] = ()
     message: str = ""

@@ -183,7 +183,11 @@ def _allocate_once(
         return AllocationResult(
             status=status,
             objective=objective,
-            solver_status=last.status if last else "not run",
+            # CP-SAT's own word (OPTIMAL, FEASIBLE): its model is a restriction of
+            # the MILP, so the loop's "user_limit" would misname why it stopped.
+            solver_status=(last.native if solver == "cpsat" and last.native else last.status)
+            if last
+            else "not run",
             seconds=time.perf_counter() - start,
             solves=loop.solves,
             cuts=problem.cuts,
@@ -211,7 +215,7 @@ def _allocate_once(
             report=report,
             objective_value=value,
             gap=loop.final_gap(status, value),
-            message=_note(status, loop, solver),
+            message=_note(status, loop, solver, loop.final_gap(status, value), opts.objective),
             moves=moves(near, sea) if near is not None else (),
             distance=rd,
         )
@@ -231,7 +235,8 @@ def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | No
     return FEASIBLE, best.sea, best.report
 
 
-def _note(status: str, loop: SearchLoop, solver: str) -> str:
+def _note(status: str, loop: SearchLoop, solver: str, gap: float | None, objective: str) -> str:
+    """What is true of a verified mapping whose optimality the solver did not prove."""
     last = loop.last
     if loop.interrupted:
         return "interrupted; best verified mapping so far"
@@ -241,7 +246,23 @@ def _note(status: str, loop: SearchLoop, solver: str) -> str:
         return f"solver failure: {last.message or 'error'}; the partitioner's verified mapping"
     if solver == "none":
         return "the partitioner's verified mapping (no exact search: optimality not proven)"
-    return "time limit reached; verified mapping, optimality not proven"
+    left = loop.remaining()
+    if (last is not None and last.timed_out) or (left is not None and left <= 0):
+        why = "time limit reached; verified mapping, optimality not proven"
+    elif solver == "cpsat" and last is not None:
+        why = (
+            f"verified mapping; CP-SAT reports {last.native or 'a solution'} on its integer "
+            "model, a restriction of the MILP, which proves no optimality"
+        )
+    else:
+        shown = last.native or last.status if last is not None else "no status"
+        why = f"verified mapping; the solver stopped ({shown}) without proving optimality"
+    if gap is not None and gap <= 1e-9:
+        # The value meets a lower bound on the primary objective: that part is proven.
+        why += "; its value meets the lower bound, so it is optimal"
+        if objective == "balance":
+            why += " for the max load (the least traffic at that load is not proven)"
+    return why
 
 
 def _no_mapping(  # noqa: PLR0917 - the run's pieces, handed over once
@@ -290,6 +311,7 @@ def _no_mapping(  # noqa: PLR0917 - the run's pieces, handed over once
         objective_value=None,
         gap=None,
         conflict=found.constraints,
+        conflict_alone=found.alone,
         conflict_options=found.options,
         conflict_minimal=found.minimal,
         message=phrase(found, opts, len(processors)),

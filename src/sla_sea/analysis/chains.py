@@ -153,7 +153,14 @@ def chain_metrics(
     if label is None and path.span:
         label = Label(path.span, "path declared here")
     count = max(window // first.period, window // last.period)
-    check_instance_budget(count, f"the job-chain window of `{path.label}`", max_instances, label)
+    check_instance_budget(
+        count,
+        f"the job-chain window of `{path.label}`",
+        max_instances,
+        label,
+        periods=[sla.model(m).period for m in path.models],
+        unit=min(first.period, last.period),
+    )
     da, rda_max, rda_min, w_da, w_rda_max, w_rda_min = _backward(sla, sea, tracer)
     rt, rrt, w_rt, w_rrt = _forward(sla, sea, tracer)
     return ChainMetrics(

@@ -206,7 +206,15 @@ def check_coincidence(
     window = group_window(chains, consumer.period)
     count = window // consumer.period
     label = Label(constraint.span, "constraint declared here") if constraint.span else None
-    check_instance_budget(count, f"coincidence `{constraint.name}`", max_instances, label)
+    involved = [consumer.period, *(sla.model(m).period for p in paths for m in p.models)]
+    check_instance_budget(
+        count,
+        f"coincidence `{constraint.name}`",
+        max_instances,
+        label,
+        periods=involved,
+        unit=consumer.period,
+    )
     assert hyperperiod % window == 0, "the group's periods are among the system's"
     scale = hyperperiod // window
     steady = max(ch.steady_from for ch in chains)
@@ -293,7 +301,14 @@ def _check_from(
     consumer = sla.model(constraint.consumer)
     window = lcm_of([consumer.period, *(sla.model(m).period for m in dag.models)])
     count = window // consumer.period
-    check_instance_budget(count, f"coincidence `{constraint.name}`", max_instances, label)
+    check_instance_budget(
+        count,
+        f"coincidence `{constraint.name}`",
+        max_instances,
+        label,
+        periods=[consumer.period, *(sla.model(m).period for m in dag.models)],
+        unit=consumer.period,
+    )
     assert hyperperiod % window == 0, "the group's periods are among the system's"
     scale = hyperperiod // window
     if dag.count == 0:

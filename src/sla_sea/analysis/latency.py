@@ -107,7 +107,14 @@ def scan_path(
     count = chain.window // chain.consumer_period
     if label is None and path.span:
         label = Label(path.span, "path declared here")
-    check_instance_budget(count, what or f"path `{path.label}`", max_instances, label)
+    check_instance_budget(
+        count,
+        what or f"path `{path.label}`",
+        max_instances,
+        label,
+        periods=[sla.model(m).period for m in path.models],
+        unit=chain.consumer_period,
+    )
     sc = scan(chain.instants(chain.steady_from, count), chain.latency, bounds)
     wmin = chain.trace(sc.min_at)
     wmax = chain.trace(sc.max_at)

@@ -117,7 +117,7 @@ def add_parser(sub: Any) -> None:
         "--near", metavar="MAPPING", help="repair: the valid mapping closest to this one"
     )
     p.add_argument("--sea-name", help="name of the generated SEA")
-    p.add_argument("-o", "--output", help="write the mapping here (default: stdout)")
+    p.add_argument("-o", "--output", help="write the mapping here (default, `-`: stdout)")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the outcome line")
 
 
@@ -222,7 +222,31 @@ def _run(args: argparse.Namespace) -> int:
     live = not args.quiet and sys.stderr.isatty()
     with Progress(sys.stderr, live=live) as progress:
         result = allocate_with(sla, opts, near=near, progress=progress)
-    return _report(args, sla, opts, near, result)
+    code = _report(args, sla, opts, near, result)
+    warning = _costless(sla, opts, near)
+    if warning and result.sea is not None and not args.quiet:
+        sys.stderr.write(warning)
+    return code
+
+
+def _costless(sla: Any, opts: Any, near: Any) -> str | None:
+    """The warning when no model has a cost: every load is 0, so loads decide nothing."""
+    if any(m.cost for m in sla.models):
+        return None
+    meant = []
+    if opts.objective == "balance" and near is None:
+        meant.append("`balance` had nothing to balance (the mapping has the least traffic)")
+    if opts.load_bound is not None:
+        meant.append(f"`--load-bound {opts.load_bound:g}` bounds nothing")
+    if not meant:
+        return None
+    first = sla.models[0]
+    return (
+        f"warning: no model of `{sla.name}` has a `cost`, so every load is 0: "
+        + " and ".join(meant)
+        + f"; give each model the time one run takes, in {sla.time_unit}, under `models:` "
+        f"(e.g. `{first.name}: {{period: {first.period}, cost: 1}}`)\n"
+    )
 
 
 def _bounds(result: Any) -> tuple[str, ...]:
@@ -240,12 +264,30 @@ def _bounds(result: Any) -> tuple[str, ...]:
     return ()
 
 
+def _conflict(result: Any) -> str:
+    """The constraints that cannot hold even alone, the joint conflict, the options."""
+    alone = result.conflict_alone
+    joint = [c for c in result.conflict if c not in alone]
+    lines = [
+        f"{head}: " + ", ".join(f"`{c}`" for c in names)
+        for head, names in (
+            ("cannot hold even alone", alone),
+            ("conflicting constraints", joint),
+            ("conflicting options", result.conflict_options),
+        )
+        if names
+    ]
+    return "".join(f"{line}\n" for line in lines)
+
+
 def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: Any) -> int:
     from sla_sea.allocator import render_mapping  # noqa: PLC0415
     from sla_sea.allocator.verify import loads, traffic  # noqa: PLC0415
     from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
 
-    out = sys.stdout.write
+    # Stdout carries the mapping alone (`sla allocate ... > mapping.yaml`):
+    # every summary, note and explanation goes to stderr.
+    out = sys.stderr.write
     gap = "n/a" if result.gap is None else f"{result.gap:.2%}"
     solver = SOLVER_TEXT.get(opts.solver, opts.solver)
     stats = (
@@ -255,11 +297,7 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
     )
     if result.sea is None:
         out(f"no mapping: {result.message}\n")
-        if result.conflict:
-            out("conflicting constraints: " + ", ".join(f"`{c}`" for c in result.conflict) + "\n")
-        if result.conflict_options:
-            out("conflicting options: " + ", ".join(f"`{c}`" for c in result.conflict_options))
-            out("\n")
+        out(_conflict(result))
         out(f"{stats}\n")
         return 2 if result.status == "error" else 1
     what = OBJECTIVE_TEXT[result.objective]
@@ -274,6 +312,7 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
         f"objective: {result.objective} ({what}) = {shown}",
         f"solver: {solver}, {result.status} (solver status {result.solver_status}), "
         f"gap {gap}; verified by the checker",
+        *((f"note: {result.message}",) if result.message else ()),
     )
     bounds = _bounds(result)
     text = render_mapping(result.sea, (*header, *bounds))
@@ -303,7 +342,7 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
     out(f"{result.status}: {result.objective} ({what}) = {shown}; {stats}\n")
     if result.message:
         out(f"note: {result.message}\n")
-    if args.output:
+    if args.output and args.output != "-":
         try:
             write_atomic(args.output, text)
         except AtomicWriteError as exc:
@@ -312,5 +351,5 @@ def _report(args: argparse.Namespace, sla: Any, opts: Any, near: Any, result: An
         if not args.quiet:
             out(f"wrote {args.output}\n")
     else:
-        out(text)
+        sys.stdout.write(text)
     return 0

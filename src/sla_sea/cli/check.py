@@ -14,6 +14,7 @@ from sla_sea.analysis.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.app import run_check
 from sla_sea.cli.chains import add_option as chains_option
 from sla_sea.cli.options import MASTER_CHOICES, base_step
+from sla_sea.diagnostics import Diagnostic
 from sla_sea.loader import LoadLimits
 from sla_sea.outcome import EXIT_USAGE, Outcome, outcome_code
 from sla_sea.render import FORMATS as RENDERERS
@@ -79,7 +80,7 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
         default="auto",
         help="report format (auto: github under GITHUB_ACTIONS, else text)",
     )
-    p.add_argument("-o", "--output", help="write the report to this file; a summary goes to stdout")
+    p.add_argument("-o", "--output", help="write the report here; errors, summary: stderr")
     p.add_argument("--strict", action="store_true", help="warnings fail the check too")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the summary lines")
     p.add_argument("--no-color", action="store_true", help="never colour the text output")
@@ -192,7 +193,12 @@ def run(args: argparse.Namespace) -> int:
         if errors:
             sys.stderr.write(render_diagnostics(errors, sources, style) + "\n")
             return EXIT_USAGE
-    if args.output:
+    to_file = bool(args.output) and args.output != "-"
+    if to_file or fmt not in ("text", "github"):
+        # The terminal gets what a person reads: the located input errors and the
+        # summaries, on stderr, so that stdout (or the file) holds the report alone.
+        sys.stderr.write(_for_people(outcomes, sources, args))
+    if to_file:
         from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
 
         body = render(fmt, outcomes, sources, RenderOptions())
@@ -203,9 +209,20 @@ def run(args: argparse.Namespace) -> int:
         except AtomicWriteError as exc:
             sys.stderr.write(f"error: {exc}\n")
             return EXIT_USAGE
-        sys.stdout.write(summaries(outcomes, style))
         return code
     sys.stdout.write(render(fmt, outcomes, sources, RenderOptions(color=color, quiet=args.quiet)))
     if args.chains is not None and fmt == "text":
         sys.stdout.write(chains.chains_text(outcomes))
     return code
+
+
+def _for_people(outcomes: list[Outcome], sources: dict[str, str], args: argparse.Namespace) -> str:
+    """The input errors with their snippets (each once), then one summary line per mapping."""
+    style = Style(color=_use_color(args, sys.stderr))
+    parts: list[str] = []
+    shown: set[tuple[Diagnostic, ...]] = set()
+    for o in outcomes:
+        if o.report is None and o.errors not in shown and not args.quiet:
+            shown.add(o.errors)
+            parts.append(render_diagnostics(o.errors, sources, style) + "\n\n")
+    return "".join(parts) + summaries(outcomes, style)

@@ -41,7 +41,9 @@ def add_parser(sub: Any) -> None:
         ),
     )
     p.add_argument("config", help="the configuration file")
-    p.add_argument("-o", "--output", required=True, help="the model file to write")
+    p.add_argument(
+        "-o", "--output", help="the model file to write (default or `-`: stdout, the file alone)"
+    )
     p.add_argument("--mapping-out", help="the mapping file to write")
     p.add_argument("--name", help="the SLA's name (default: the configuration's file stem)")
     p.add_argument(
@@ -90,22 +92,56 @@ def run(args: argparse.Namespace) -> int:
     if warnings:
         sys.stderr.write(render_diagnostics(warnings, structure.sources) + "\n")
     if args.verbose:
-        for item in structure.ignored:
-            sys.stderr.write(f"ignored: {item}\n")
+        sys.stderr.write(_verbose(structure))
+    model = model_yaml(applied, unit, timed, name, plan)
+    to_stdout = args.output in (None, "-")
     try:
-        write_atomic(args.output, model_yaml(applied, unit, timed, name, plan))
+        if not to_stdout:
+            write_atomic(args.output, model)
         if args.mapping_out:
             write_atomic(args.mapping_out, mapping_yaml(applied, timed, name, plan, unit))
     except AtomicWriteError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-    written = [args.output, *([args.mapping_out] if args.mapping_out else [])]
-    sys.stdout.write(
+    if to_stdout:
+        # Stdout carries the model file alone (`sla import x.ssp > model.yaml`).
+        sys.stdout.write(model)
+    written = [
+        "stdout" if to_stdout else args.output,
+        *([args.mapping_out] if args.mapping_out else []),
+    ]
+    sys.stderr.write(
         f"imported {len(structure.components)} models and {len(structure.connections)}"
         f" dataflows from {os.fspath(args.config)} into {', '.join(written)}"
         f" ({_master_words(plan)})\n"
     )
     return 0
+
+
+def _verbose(structure: Any) -> str:
+    """What the reader took its periods from, what it ignored, and the FMUs it did not find."""
+    origins: dict[str, int] = {}
+    for c in structure.components:
+        timing = c.period or c.fmu_period
+        what = timing.origin if timing is not None else "nowhere (E1xx above)"
+        origins[what] = origins.get(what, 0) + 1
+    lines = ["periods: " + ", ".join(f"{n} from {o}" for o, n in origins.items())]
+    lines += [f"ignored: {item}" for item in structure.ignored]
+    if not structure.ignored:
+        lines.append("ignored: nothing (every element read is used)")
+    absent = structure.absent_fmus
+    if absent:
+        shown = ", ".join(absent[:3]) + (f" and {len(absent) - 3} more" if len(absent) > 3 else "")
+        source = (
+            "the ports come from the connections (the first `Variable` of each is the output)"
+            if structure.format == "osp"
+            else "the connectors come from the SSD"
+        )
+        lines.append(
+            f"not found: {len(absent)} FMU{'s' * (len(absent) != 1)} named by `source` "
+            f"({shown}): {source}; the periods and start values of the FMUs are not read"
+        )
+    return "".join(f"{line}\n" for line in lines)
 
 
 def _plan(args: argparse.Namespace, structure: Structure, report: Reporter) -> Plan | None:

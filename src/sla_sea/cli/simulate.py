@@ -18,16 +18,20 @@ from typing import Any
 
 from sla_sea.app import load_inputs
 from sla_sea.cli.options import assignment, host_port, port_ref, positive_number
+from sla_sea.cli.simulate_figures import format_metrics, short_run_warning
 from sla_sea.diagnostics import LoadError
 from sla_sea.engines.implementation import ImplementationError, build_implementations, load_module
 from sla_sea.engines.inprocess import TICKS_PER_SECOND, Run, simulate
-from sla_sea.engines.metrics import Scenario, Verdict, evaluate
+from sla_sea.engines.metrics import Scenario
 from sla_sea.fmi.runtime import close_all, find_fmus, seed_initial, with_fmus
 from sla_sea.fmi.structure_fmus import StructureFmus, structure_fmus
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError
 from sla_sea.render.text import Style
+
+#: How long a run without a scenario lasts (no `--models`, or a module without SCENARIOS).
+DEFAULT_SECONDS = 10.0
 
 
 def add_parser(sub: Any) -> None:
@@ -59,8 +63,15 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--scenario", type=int, default=None, help="scenario number (module's SCENARIOS)"
     )
-    p.add_argument("--duration", type=positive_number, default=None, help="logical seconds to run")
-    p.add_argument("--trace", help="write a CSV trace (t in seconds, one column per output)")
+    p.add_argument(
+        "--duration",
+        type=positive_number,
+        default=None,
+        help=f"logical seconds to run (default: the scenario's, {DEFAULT_SECONDS:g} s without one)",
+    )
+    p.add_argument(
+        "--trace", help="write a CSV trace (t in seconds, one column per output); `-`: stdout"
+    )
     p.add_argument(
         "--record",
         type=port_ref,
@@ -208,56 +219,27 @@ def _structure_fmus(model_file: str) -> StructureFmus:
 
 def _implementations(
     args: argparse.Namespace, found: StructureFmus
-) -> tuple[ModuleType | None, dict[str, str]]:
-    """The models module and the FMUs to run: ``--models``, ``--fmus``, else ``structure:``'s."""
+) -> tuple[ModuleType | None, dict[str, str], str]:
+    """The models module, the FMUs to run (``--models``, ``--fmus``, else ``structure:``'s)
+    and where the FMUs come from, as the header says it."""
     if args.models is None and args.fmus is None and not found.fmus:
         msg = "give the implementations: --models FILE, --fmus DIR, or both"
         raise ImplementationError(msg)
     module = load_module(args.models) if args.models is not None else None
     fmus = {m: str(f) for m, f in find_fmus(args.fmus).items()} if args.fmus else {}
+    origin = f"from `--fmus {args.fmus}`"
     if not fmus and found.fmus:
         fmus = found.fmus
-        sys.stdout.write(
-            f"running {len(fmus)} model(s) as FMUs named by the model file's `structure:`\n"
-        )
-    return module, fmus
-
-
-def _format_metrics(scenario: Scenario, run: Run, style: Style) -> tuple[str, bool]:
-    times = run.seconds()
-    values = [float(v) for v in run.traces[scenario.signal]]  # type: ignore[arg-type]
-    m = evaluate(scenario, times, values)
-    lines = [
-        f"scenario {scenario.number} ({scenario.name}): {scenario.description}",
-        f"signal `{scenario.signal}`: {scenario.start} -> {scenario.command}",
-    ]
-    figures: Mapping[str, tuple[str, float | None, str]] = {
-        "settling_time": ("P1 settling time (+-5 %)", m.settling_time, "s"),
-        "overshoot": ("P2 overshoot", m.overshoot, "%"),
-        "rise_time": ("P3 rise time (10-90 %)", m.rise_time, "s"),
-        "steady_state_error": ("P4 steady-state error", m.steady_state_error, "%"),
-    }
-    verdicts: dict[str, Verdict] = {v.requirement.metric: v for v in m.verdicts or ()}
-    for metric, (label, value, unit) in figures.items():
-        shown = "n/a" if value is None else f"{value:.2f} {unit}"
-        v = verdicts.get(metric)
-        if v is None:
-            lines.append(f"  {label:28} {shown}")
-        else:
-            mark = style.ok("met") if v.passed else style.error("NOT MET")
-            lines.append(f"  {label:28} {shown:12} {mark} ({v.requirement.description})")
-    passed = m.passed
-    if passed is None:
-        lines.append("no requirements defined for this scenario: figures only")
-        return "\n".join(lines) + "\n", True
-    lines.append("all requirements met" if passed else "a requirement is not met")
-    return "\n".join(lines) + "\n", passed
+        origin = "named by the model file's `structure:`"
+    return module, fmus, origin
 
 
 def _duration(args: argparse.Namespace, sla: Sla, scenario: Scenario | None) -> int | str:
     """The run's length in ticks, or what is wrong with ``--duration``."""
     seconds = (
-        args.duration if args.duration is not None else (scenario.duration if scenario else 10.0)
+        args.duration
+        if args.duration is not None
+        else (scenario.duration if scenario else DEFAULT_SECONDS)
     )
     duration = round(seconds * TICKS_PER_SECOND[sla.time_unit])
     if duration < 1:
@@ -272,25 +254,38 @@ def _duration(args: argparse.Namespace, sla: Sla, scenario: Scenario | None) -> 
     return duration
 
 
+def _scenario(
+    args: argparse.Namespace, module: ModuleType | None
+) -> tuple[Scenario | None, str | None]:
+    """The scenario to run (or none), or what is wrong with ``--scenario``."""
+    scenarios: Mapping[int, Scenario] = getattr(module, "SCENARIOS", {})
+    if args.scenario is not None and module is None:
+        return None, (
+            f"`--scenario {args.scenario}`: scenarios come from the models module; "
+            "give `--models FILE` (its `SCENARIOS`), or leave `--scenario` out"
+        )
+    if args.scenario is None and not scenarios:
+        return None, None
+    number = args.scenario if args.scenario is not None else min(scenarios, default=1)
+    if scenarios and number not in scenarios:
+        return None, (
+            f"`--scenario {number}`: unknown scenario; `{args.models}` defines "
+            + ", ".join(str(k) for k in sorted(scenarios))
+        )
+    return scenarios.get(number), None
+
+
 def run(args: argparse.Namespace) -> int:
-    style = Style(color=sys.stdout.isatty())
     inputs = load_inputs(args.model, [args.mapping])
     sla, (sea,) = inputs.sla, inputs.seas
     found = _structure_fmus(args.model)
     try:
-        module, fmus = _implementations(args, found)
+        module, fmus, origin = _implementations(args, found)
     except ImplementationError as exc:
         return _fail(str(exc))
-    scenarios: Mapping[int, Scenario] = getattr(module, "SCENARIOS", {})
-    scenario = None
-    if args.scenario is not None or scenarios:
-        number = args.scenario if args.scenario is not None else min(scenarios, default=1)
-        if scenarios and number not in scenarios:
-            return _fail(
-                f"`--scenario {number}`: unknown scenario; `{args.models}` defines "
-                + ", ".join(str(k) for k in sorted(scenarios))
-            )
-        scenario = scenarios.get(number)
+    scenario, problem = _scenario(args, module)
+    if problem:
+        return _fail(problem)
     duration = _duration(args, sla, scenario)
     if isinstance(duration, str):
         return _fail(duration)
@@ -328,20 +323,47 @@ def run(args: argparse.Namespace) -> int:
         if message is None:
             raise  # a bug of sla_sea: the CLI's guard makes it exit 3
         return _fail(message)
-    if args.trace:
+    seconds = duration / TICKS_PER_SECOND[sla.time_unit]
+    return _report(args, sla, sea, result, scenario, seconds=seconds, fmus=(len(fmus), origin))
+
+
+def _report(
+    args: argparse.Namespace,
+    sla: Sla,
+    sea: Sea,
+    result: Run,
+    scenario: Scenario | None,
+    *,
+    seconds: float,
+    fmus: tuple[int, str],
+) -> int:
+    """The trace, the header and the figures; the exit code of the measured requirements.
+
+    With ``--trace -`` the CSV is the result on stdout, and what a person reads
+    goes to stderr.
+    """
+    people = sys.stderr if args.trace == "-" else sys.stdout
+    if args.trace == "-":
+        sys.stdout.write(result.to_csv())
+    elif args.trace:
         from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
 
         try:
             write_atomic(args.trace, result.to_csv())
         except AtomicWriteError as exc:
             return _fail(str(exc))
-    n, seconds = len(sea.processors), duration / TICKS_PER_SECOND[sla.time_unit]
-    sys.stdout.write(
+    n = len(sea.processors)
+    count, origin = fmus
+    ran = f"; {count} of {len(sla.models)} models as FMUs {origin}" if count else ""
+    people.write(
         f"simulated {seconds:g} s of `{sla.name}` on `{sea.name}` "
-        f"({n} processor{'s' * (n != 1)}, engine {args.engine})\n"
+        f"({n} processor{'s' * (n != 1)}, engine {args.engine}{ran})\n"
     )
     if scenario is None:
         return 0
-    text, ok = _format_metrics(scenario, result, style)
-    sys.stdout.write(text)
+    warning = short_run_warning(scenario, seconds)
+    if warning:
+        sys.stderr.write(warning)
+    text, ok = format_metrics(scenario, result, seconds, Style(color=people.isatty()))
+    people.write(text)
     return 0 if ok else 1

@@ -14,6 +14,13 @@ spec recommends them (the R-ROSACE paper names P1-P4 but does not define them):
   ``|r - 1| <= band`` (no interpolation), measured from the step time;
 - steady-state error: ``(mean of y over the last 10 s - yc) / yc`` in %.
 
+Each figure is measured over the scenario's window, from its step to its end
+(``end_time``, else its ``duration``), never over whatever the record happens
+to hold: a record that stops early measures only the figures it determines
+(the rise time, once the response has crossed 90 %), and leaves the others
+unmeasured with the window they need, so that a short run neither passes nor
+fails a requirement it cannot judge.
+
 A :class:`Scenario` says which signal a run measures and which requirements
 apply; :func:`evaluate` turns a record into :class:`StepMetrics`. No numpy: the
 record of a 100 s run is 20,000 floats, and plain loops are fast enough.
@@ -21,7 +28,9 @@ record of a 100 s run is 20,000 floats, and plain loops are fast enough.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Literal
 
 if TYPE_CHECKING:
@@ -229,15 +238,27 @@ class Scenario:
     end_time: float | None = None
     requirements: tuple[Requirement, ...] | None = None
     settling_band: float = 0.05
+    #: The window of the steady-state error: the last seconds of the scenario.
+    steady_window: float = 10.0
+
+    @property
+    def end(self) -> float:
+        """Where the scenario's measurements end (seconds)."""
+        return self.duration if self.end_time is None else self.end_time
 
 
 @dataclass(frozen=True, slots=True)
 class Verdict:
-    """One requirement checked against the measured figure."""
+    """One requirement checked against the measured figure.
+
+    ``passed`` is ``None`` when the record does not cover the window the figure
+    needs (``needs``, in seconds): the requirement is not measured.
+    """
 
     requirement: Requirement
     value: float | None
-    passed: bool
+    passed: bool | None
+    needs: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -249,35 +270,57 @@ class StepMetrics:
     """
 
     rise_time: float | None
-    overshoot: float
+    overshoot: float | None
     settling_time: float | None
-    steady_state_error: float
+    steady_state_error: float | None
     t10: float | None
     t90: float | None
     peak_time: float
     peak_value: float
     verdicts: tuple[Verdict, ...] | None = None
+    #: The figures the record does not determine, with the window (seconds) each needs.
+    unmeasured: Mapping[str, tuple[float, float]] = field(
+        default_factory=lambda: MappingProxyType({})
+    )
+    #: Where the record ends (seconds): one sample period after its last sample.
+    until: float = 0.0
 
     @property
     def passed(self) -> bool | None:
-        """All requirements met; ``None`` if the scenario has none."""
+        """Every measured requirement met; ``None`` if the scenario has none.
+
+        An unmeasured requirement (the record is shorter than its window) counts
+        neither way.
+        """
         if self.verdicts is None:
             return None
-        return all(v.passed for v in self.verdicts)
+        return all(v.passed is not False for v in self.verdicts)
 
 
-def evaluate(scenario: Scenario, times: Sequence[float], values: Sequence[float]) -> StepMetrics:
+def evaluate(
+    scenario: Scenario,
+    times: Sequence[float],
+    values: Sequence[float],
+    *,
+    until: float | None = None,
+) -> StepMetrics:
     """Measure the scenario's step response in ``(times, values)`` and check its requirements.
+
+    ``until`` is where the record ends, in seconds (default: one sample period
+    after its last sample, the end of a run sampled at every step); the figures
+    whose window reaches beyond it are left unmeasured.
 
     Raises:
         ValueError: the record is empty or ragged, has no sample in the
             scenario's window, or the step has zero amplitude.
     """
     _check_record(times, values)
-    end = scenario.end_time
+    end = scenario.end
+    if until is None:
+        until = times[-1] + (times[-1] - times[-2] if len(times) > 1 else 0.0)
     lo = scenario.step_time - 1e-9
-    hi = None if end is None else end + 1e-9
-    idx = [i for i, t in enumerate(times) if t >= lo and (hi is None or t <= hi)]
+    hi = end + 1e-9
+    idx = [i for i, t in enumerate(times) if lo <= t <= hi]
     if not idx:
         msg = f"no sample between {scenario.step_time} s and {end} s"
         raise ValueError(msg)
@@ -290,27 +333,53 @@ def evaluate(scenario: Scenario, times: Sequence[float], values: Sequence[float]
     t_peak, y_peak = peak(ts, ys, y0, yc)
     over = max(0.0, (y_peak - y0) / (yc - y0) - 1.0) * 100.0
     settle = settling_time(ts, ys, y0, yc, band=scenario.settling_band, t0=scenario.step_time)
-    sse = steady_state_error(ts, ys, yc)
+    sse = steady_state_error(ts, ys, yc, window=scenario.steady_window)
     figures: dict[str, float | None] = {
         "rise_time": rise,
         "overshoot": over,
         "settling_time": settle,
         "steady_state_error": sse,
     }
+    unmeasured = _unmeasured(scenario, until, rise_known=rise is not None)
+    for metric in unmeasured:
+        figures[metric] = None
     verdicts = None
     if scenario.requirements is not None:
         verdicts = tuple(
-            Verdict(req, figures[req.metric], req.holds(figures[req.metric]))
+            Verdict(req, None, None, unmeasured[req.metric])
+            if req.metric in unmeasured
+            else Verdict(req, figures[req.metric], req.holds(figures[req.metric]))
             for req in scenario.requirements
         )
     return StepMetrics(
-        rise_time=rise,
-        overshoot=over,
-        settling_time=settle,
-        steady_state_error=sse,
+        rise_time=figures["rise_time"],
+        overshoot=figures["overshoot"],
+        settling_time=figures["settling_time"],
+        steady_state_error=figures["steady_state_error"],
         t10=t10,
         t90=t90,
         peak_time=t_peak,
         peak_value=y_peak,
         verdicts=verdicts,
+        unmeasured=MappingProxyType(unmeasured),
+        until=until,
     )
+
+
+def _unmeasured(
+    scenario: Scenario, until: float, *, rise_known: bool
+) -> dict[str, tuple[float, float]]:
+    """The figures a record ending at ``until`` cannot determine, and the window each needs.
+
+    The peak, the settling and the final mean can all change until the
+    scenario's end; the rise time is final once the response has crossed 90 %.
+    """
+    end = scenario.end
+    if until >= end - 1e-9:
+        return {}
+    whole = (scenario.step_time, end)
+    out = {"overshoot": whole, "settling_time": whole}
+    out["steady_state_error"] = (max(scenario.step_time, end - scenario.steady_window), end)
+    if not rise_known:
+        out["rise_time"] = whole
+    return out

@@ -183,6 +183,7 @@ def _fmu_structure(infos: list[tuple[str, FmuInfo, Span]], file: str) -> Structu
             )
         )
         b.warnings.extend(info.warnings)
+        b.ignored.extend(info.ignored)
     structure = b.finish()
     # A bare FMU list has no connections: its unconnected inputs are expected.
     return Structure(
@@ -191,4 +192,5 @@ def _fmu_structure(infos: list[tuple[str, FmuInfo, Span]], file: str) -> Structu
         structure.components,
         (),
         tuple(w for w in structure.warnings if w.code != "W404"),
+        ignored=structure.ignored,
     )

@@ -95,6 +95,7 @@ class Builder:
         self.report = report
         self.warnings: list[Diagnostic] = []
         self.ignored: list[str] = []
+        self.absent_fmus: list[str] = []
         self.components: dict[str, Component] = {}
         #: Components whose ports are not known (absent FMU): inferred from connections.
         self.inferred: set[str] = set()
@@ -224,6 +225,7 @@ class Builder:
             connections=tuple(self.connections),
             warnings=tuple(self.warnings),
             ignored=tuple(self.ignored),
+            absent_fmus=tuple(self.absent_fmus),
             base_step=base_step,
             exchange="common-steps" if exchange == "common-steps" else "every-step",
         )

@@ -53,6 +53,8 @@ class FmuInfo:
     warnings: tuple[Diagnostic, ...] = ()
     #: The FMU's `modelName` (libcosim finds `<modelName>_OspModelDescription.xml` by it).
     model_name: str = ""
+    #: What the SLA does not use, for `sla import --verbose` ("3 parameters", "units").
+    ignored: tuple[str, ...] = ()
 
 
 def read_fmu(source: str | bytes, label: str, limits: LoadLimits = LoadLimits()) -> FmuInfo:
@@ -86,6 +88,7 @@ def describe(root: Element, label: str) -> FmuInfo:
     fmi3 = version.startswith("3")
     connectors: list[Connector] = []
     clocks: list[tuple[Timing, Timing | None]] = []
+    unused: dict[str, int] = {}
     variables = root.find("ModelVariables")
     for var in variables.children if variables is not None else ():
         if fmi3:
@@ -103,6 +106,8 @@ def describe(root: Element, label: str) -> FmuInfo:
         name = var.get("name")
         if causality in ("input", "output") and name:
             connectors.append(Connector(name, causality, vtype, var.span))  # type: ignore[arg-type]
+        else:
+            unused[causality or "local"] = unused.get(causality or "local", 0) + 1
     period: Timing | None = None
     offset: Timing | None = None
     if clocks:
@@ -124,6 +129,12 @@ def describe(root: Element, label: str) -> FmuInfo:
             period = _seconds(experiment, "stepSize", "FMU `DefaultExperiment stepSize`", report)
     if report.diagnostics:
         raise LoadError(report.diagnostics)
+    ignored = [f"{n} {kind} variable{'s' * (n != 1)} of `{label}`" for kind, n in unused.items()]
+    ignored += [
+        f"`{child.tag}` of `{label}`"
+        for child in root.children
+        if child.tag not in ("ModelVariables", "DefaultExperiment", "CoSimulation")
+    ]
     return FmuInfo(
         label,
         version,
@@ -132,6 +143,7 @@ def describe(root: Element, label: str) -> FmuInfo:
         offset,
         tuple(warnings),
         root.get("modelName") or "",
+        tuple(ignored),
     )
 
 

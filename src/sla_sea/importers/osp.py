@@ -52,7 +52,16 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
                     "other algorithm",
                 )
             )
-        elif child.tag not in _TOP and child.tag not in _IGNORED_TOP:
+        elif child.tag in ("StartTime", "EndTime"):
+            why = (
+                "the SLA's time starts at 0"
+                if child.tag == "StartTime"
+                else "the run's length is `sla simulate --duration`"
+            )
+            b.ignored.append(f"`{child.tag}` {child.text} (line {child.span.line}): {why}")
+        elif child.tag in _IGNORED_TOP:
+            b.ignored.append(f"`{child.tag}` (line {child.span.line}): not a data flow")
+        elif child.tag not in _TOP:
             if child.tag == "VariableConnections":
                 continue
             b.warnings.append(unknown_construct(child, "`OspSystemStructure`"))
@@ -117,6 +126,7 @@ def _simulator(
         info = read_fmu(path, source or path, limits)
         connectors, fmu_period, offset, known = info.connectors, info.period, info.offset, True
         b.warnings.extend(info.warnings)
+        b.ignored.extend(info.ignored)
         model_name = info.model_name or model_name
         # Only with the FMU: a group's variables need their causality to be connected.
         described = f"{model_name}_OspModelDescription.xml"
@@ -124,6 +134,8 @@ def _simulator(
             groups[name] = read_groups(os.path.join(where, described), limits)
             if groups[name] is not None:
                 break
+    if source and not known:
+        b.absent_fmus.append(source)
     initial: list[tuple[str, str, Span]] = []
     values = sim.find("InitialValues")
     for iv in values.children if values is not None else ():

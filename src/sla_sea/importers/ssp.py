@@ -65,6 +65,10 @@ def read_ssd(root: Element, file: str, fmus: FmuReader) -> Structure:
     for child in root.children:
         if child.tag not in ("System", "DefaultExperiment") and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, "`SystemStructureDescription`"))
+    _unused(root, "the SSD", b)
+    experiment = root.find("DefaultExperiment")
+    if experiment is not None:
+        _unused(experiment, "`DefaultExperiment`", b)
     system = root.find("System")
     if system is None:
         report.error(
@@ -162,6 +166,29 @@ def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
         known = ("Connectors", "Elements", "Connections", "SignalDictionaries")
         if child.tag not in known and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, f"system `{here or system.get('name')}`"))
+    _unused(system, f"system `{here or system.get('name')}`", b)
+
+
+#: What the OSP annotations hold that the reader uses.
+_READ_OSP = frozenset({"StepSizeHint", "Algorithm"})
+
+
+def _unused(element: Element, where: str, b: Builder) -> None:
+    """List, for `--verbose`, the quietly skipped children of ``element`` (geometry, units...)."""
+    for child in element.children:
+        if child.tag not in _QUIET:
+            continue
+        if child.tag != "Annotations":
+            b.ignored.append(f"`{child.tag}` of {where} (line {child.span.line})")
+            continue
+        for ann in child.children:
+            kind = ann.get("type") or "?"
+            if kind != _OSP:
+                b.ignored.append(f"annotation `{kind}` of {where} (line {ann.span.line})")
+                continue
+            for inner in ann.children:
+                if inner.tag not in _READ_OSP:
+                    b.ignored.append(f"OSP `{inner.tag}` of {where} (line {inner.span.line})")
 
 
 def _children(element: Element, holder: str) -> tuple[Element, ...]:
@@ -198,6 +225,13 @@ def _component(
         )
     source = element.get("source")
     info = fmus(source) if source else None
+    if source and info is None:
+        b.absent_fmus.append(source)
+    if info is not None:
+        b.ignored.extend(info.ignored)
+    _unused(element, f"component `{name}`", b)
+    for conn in _children(element, "Connectors"):
+        _unused(conn, f"connector `{name}.{conn.get('name') or ''}`", b)
     known = bool(connectors) or info is not None
     if not connectors and info is not None:
         connectors = list(info.connectors)

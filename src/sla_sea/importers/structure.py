@@ -90,6 +90,8 @@ class Structure:
     warnings: tuple[Diagnostic, ...] = ()
     #: Ignored items (parameters, functions...) for `--verbose` listings.
     ignored: tuple[str, ...] = ()
+    #: The FMUs the configuration names that are not there (ports from the configuration).
+    absent_fmus: tuple[str, ...] = ()
     #: The master's base step (OSP `BaseStepSize`, SSP OSP annotation), if given.
     base_step: Timing | None = None
     #: How the source tool exchanges data between simulators: libcosim's

@@ -73,6 +73,29 @@ class ModelInfo:
     #: Port names, or ``None`` when the ports could not be read (references unchecked).
     inputs: dict[str, Span] | None
     outputs: dict[str, Span] | None
+    #: The index of the error that left the ports unread (its consequences are notes on it).
+    cause: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Broken:
+    """A dataflow that failed to load, the models it joins, and the error that says why.
+
+    An end written with an unknown name stands for that name and for the model
+    the error suggests (``Aa.t`` for ``Aa`` and ``A``); with no suggestion, for
+    any model: a path whose hop finds no dataflow because of it is a
+    consequence of that error.
+    """
+
+    producers: frozenset[str] | None
+    consumers: frozenset[str] | None
+    #: The error's index in the file's reporter (None: a model's error that has no index).
+    cause: int | None
+
+    def joins(self, producer: str, consumer: str) -> bool:
+        return (self.producers is None or producer in self.producers) and (
+            self.consumers is None or consumer in self.consumers
+        )
 
 
 @dataclass(slots=True)
@@ -83,9 +106,9 @@ class Graph:
     between: dict[tuple[str, str], list[Dataflow]] = field(default_factory=dict)
     out_of: dict[str, list[Dataflow]] = field(default_factory=dict)
     by_label: dict[str, Dataflow] = field(default_factory=dict)
-    #: Producer/consumer pairs of dataflows that failed to load: hops between
-    #: them are not reported missing, since the real error is already reported.
-    broken_pairs: set[tuple[str, str]] = field(default_factory=set)
+    #: Dataflows that failed to load: a hop they would have been is not reported
+    #: missing, but noted on their error.
+    broken: list[Broken] = field(default_factory=list)
     suggester: Suggester | None = None
 
     def add(self, df: Dataflow) -> None:
@@ -97,6 +120,23 @@ class Graph:
         if self.suggester is None:
             self.suggester = Suggester(self.models)
         return self.suggester.did_you_mean(name)
+
+    def meant(self, name: str) -> frozenset[str] | None:
+        """The models ``name`` may stand for: itself, and its suggestion if it is unknown."""
+        if name in self.models:
+            return frozenset((name,))
+        if self.suggester is None:
+            self.suggester = Suggester(self.models)
+        guess = self.suggester.closest(name)
+        return None if guess is None else frozenset((name, guess))
+
+    def break_dataflow(self, producer: str, consumer: str, cause: int | None) -> None:
+        """Remember that the dataflow ``producer -> consumer`` failed with error ``cause``."""
+        self.broken.append(Broken(self.meant(producer), self.meant(consumer), cause))
+
+    def broken_hop(self, producer: str, consumer: str) -> Broken | None:
+        """The failed dataflow that a missing hop ``producer -> consumer`` would have been."""
+        return next((b for b in self.broken if b.joins(producer, consumer)), None)
 
     @classmethod
     def of_sla(cls, sla: Sla) -> Graph:

@@ -45,7 +45,8 @@ class PathReader:
         info = self.graph.models.get(name)
         if info is None:
             hint = self.graph.suggest(name)
-            self.report.error(
+            self.report.error_once(
+                ("E201", name),
                 "E201",
                 f"unknown model `{name}`",
                 span,
@@ -53,6 +54,17 @@ class PathReader:
                 help=hint or "declare it under `models`",
             )
         return info
+
+    def _unread(self, infos: list[ModelInfo], what: str, span: Span) -> bool:
+        """Whether a model's ports are unread; the path is then noted on that model's error."""
+        for info in infos:
+            if info.inputs is None or info.outputs is None:
+                if info.cause is not None:
+                    self.report.consequence(
+                        info.cause, f"{what} at line {span.line} is not checked until then"
+                    )
+                return True
+        return False
 
     def text(self, text: str, locate: Locate, whole: Span, *, simple: bool) -> Path | None:
         parsed = endpoints(text)
@@ -83,7 +95,7 @@ class PathReader:
             if info is None:
                 return None
             infos.append(info)
-        if any(i.inputs is None or i.outputs is None for i in infos):
+        if self._unread(infos, f"the path `{text}`", whole):
             return None  # a model with unreadable ports: its own error says why
         roles = self._roles(parsed, infos, locate)
         if roles is None:
@@ -196,8 +208,15 @@ class PathReader:
                 " list of dataflows",
             )
             return None
-        if pair in self.graph.broken_pairs:
-            return None  # the dataflow between them failed to load and is reported
+        broken = self.graph.broken_hop(a.model, b.model)
+        if broken is not None:
+            # The dataflow it needs failed to load: a consequence of that error.
+            if broken.cause is not None:
+                self.report.consequence(
+                    broken.cause,
+                    f"the hop `{hop_text}` at line {span.line} needs this dataflow",
+                )
+            return None
         if candidates:
             help_text = f"dataflows from `{a.model}` to `{b.model}`: " + names(
                 [df.label for df in candidates]
@@ -321,13 +340,20 @@ class PathReader:
         found = self.graph.by_label.get(label)
         if found is not None:
             return found
+        infos: list[ModelInfo] = []
         for ep in (a, b):
             info = self._model(ep.model, item.sub_span(ep.start, ep.end))
             if info is None:
                 return None
-            if info.inputs is None:
-                return None
-        if (a.model, b.model) in self.graph.broken_pairs:
+            infos.append(info)
+        if self._unread(infos, f"the hop `{label}`", item.span):
+            return None
+        broken = self.graph.broken_hop(a.model, b.model)
+        if broken is not None:
+            if broken.cause is not None:
+                self.report.consequence(
+                    broken.cause, f"the hop `{label}` at line {item.span.line} needs this dataflow"
+                )
             return None
         between = [df.label for df in self.graph.between.get((a.model, b.model), [])]
         hint = closest(label, between or [df.label for df in self.graph.out_of.get(a.model, [])])

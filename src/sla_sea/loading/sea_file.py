@@ -90,9 +90,15 @@ class SeaLoader(Reader):
                 help=f"map every model: {code(EXAMPLES['processors'])}",
             )
         for key, value in body.entries:
+            before = self.report.count
             processor = self._processor(key, value)
             if processor is not None:
                 result.append(processor)
+            elif self.report.count > before:
+                # The models this broken entry lists are unmapped because of its error.
+                for name in _named(value):
+                    if self.sla.has_model(name) and name not in self.placed:
+                        self.meant.setdefault(name, before)
         unmapped = [m for m in self.sla.model_names if m not in self.placed]
         unmapped = self._explained(unmapped, body.span)
         if unmapped and body.entries:
@@ -115,9 +121,10 @@ class SeaLoader(Reader):
     def _explained(self, unmapped: list[str], body: Span) -> list[str]:
         """The unmapped models that no earlier error explains.
 
-        A misspelt model (its E201 says "did you mean") and the value of a
-        duplicate processor key (E102, which the YAML reader drops) leave
-        models unmapped: the cause gets a note instead of a second error.
+        A misspelt model (its E201 says "did you mean"), a processor entry that
+        could not be read (its first error), and the value of a duplicate
+        processor key (E102, which the YAML reader drops) leave models unmapped:
+        the cause gets a note instead of a second error.
         """
         diags = self.report.diagnostics
         dupes = [
@@ -337,6 +344,17 @@ class SeaLoader(Reader):
             notes=notes,
             help=help_text,
         )
+
+
+def _named(node: YNode) -> list[str]:
+    """The plain strings written anywhere inside ``node`` (a processor's entry)."""
+    if isinstance(node, YScalar):
+        return [node.text] if node.tag == "str" else []
+    if isinstance(node, YSeq):
+        return [n for item in node.items for n in _named(item)]
+    if isinstance(node, YMap):
+        return [n for _, value in node.entries for n in _named(value)]
+    return []
 
 
 def _within(inner: Span, outer: Span) -> bool:

@@ -43,7 +43,8 @@ class CoincidenceReader(SlaReader):
         if consumer is not None:
             info = self.infos.get(consumer)
             if info is None:
-                self.report.error(
+                self.report.error_once(
+                    ("E201", consumer),
                     "E201",
                     f"unknown model `{consumer}`",
                     consumer_node.span,
@@ -146,7 +147,8 @@ class CoincidenceReader(SlaReader):
         if source is None:
             return None
         if source not in self.infos:
-            self.report.error(
+            self.report.error_once(
+                ("E201", source),
                 "E201",
                 f"unknown model `{source}`",
                 node.span,
@@ -189,8 +191,12 @@ class CoincidenceReader(SlaReader):
                 ok = False
                 continue
             if info.inputs is None or info.outputs is None:
+                if info.cause is not None:
+                    self.report.consequence(
+                        info.cause, f"the `inputs` of {where} are not checked until then"
+                    )
                 ok = False
-                continue
+                break
             if port not in info.inputs:
                 is_output = port in info.outputs
                 self.report.error(

@@ -69,19 +69,22 @@ class DataflowsReader(SlaReader):
                 suggestion = (
                     f"; e.g. `{ep.model}.{next(iter(ports))}`" if ports and len(ports) == 1 else ""
                 )
-                self.report.error(
+                missing = self.report.error(
                     "E203",
                     f"`{ep.model}` in dataflow `{item.text}` names no port",
                     item.sub_span(ep.start, ep.end),
                     "port missing",
                     help=f"name the {direction} port: `{ep.model}.port`{suggestion}",
                 )
-                self.graph.broken_pairs.add((producer.model, consumer.model))
+                self.graph.break_dataflow(producer.model, consumer.model, missing)
                 return
-        ok = self._endpoint(producer, item, produce=True)
-        ok = self._endpoint(consumer, item, produce=False) and ok
-        if not ok:
-            self.graph.broken_pairs.add((producer.model, consumer.model))
+        cause = self._endpoint(producer, item, produce=True)
+        other = self._endpoint(consumer, item, produce=False)
+        cause = other if cause is None else cause
+        if cause is not None:
+            self.graph.break_dataflow(producer.model, consumer.model, cause)
+            return
+        if not self._known(producer, consumer):
             return
         assert producer.port is not None and consumer.port is not None  # checked above
         df = Dataflow(producer.model, producer.port, consumer.model, consumer.port, item.span)
@@ -125,27 +128,47 @@ class DataflowsReader(SlaReader):
         self.dataflows.append(df)
         self.graph.add(df)
 
-    def _endpoint(self, ep: Endpoint, item: YScalar, *, produce: bool) -> bool:
+    def _known(self, producer: Endpoint, consumer: Endpoint) -> bool:
+        """Whether both ends' ports could be read; if not, the dataflow is noted on that error."""
+        for ep in (producer, consumer):
+            info = self.infos[ep.model]
+            if info.inputs is None or info.outputs is None:
+                if info.cause is not None:
+                    self.report.consequence(
+                        info.cause,
+                        f"the dataflow `{producer.model}.{producer.port} -> "
+                        f"{consumer.model}.{consumer.port}` is not checked until then",
+                    )
+                self.graph.break_dataflow(producer.model, consumer.model, info.cause)
+                return False
+        return True
+
+    def _endpoint(self, ep: Endpoint, item: YScalar, *, produce: bool) -> int | None:
+        """The index of the error on this end of a dataflow, or None when it resolves.
+
+        An end on a model whose ports could not be read resolves here:
+        :meth:`_known` notes the dataflow on that model's error.
+        """
         span = item.sub_span(ep.start, ep.end)
         info = self.infos.get(ep.model)
         if info is None:
             hint = self.graph.suggest(ep.model)
-            self.report.error(
+            return self.report.error_once(
+                ("E201", ep.model),
                 "E201",
                 f"unknown model `{ep.model}` in dataflow `{item.text}`",
                 span,
                 "no such model",
                 help=hint or "declare it under `models`",
             )
-            return False
         if info.inputs is None or info.outputs is None:
-            return False  # its ports could not be read; that error is reported
+            return None  # its ports could not be read; that error is reported
         assert ep.port is not None  # the caller checked
         wanted, other = (info.outputs, info.inputs) if produce else (info.inputs, info.outputs)
         if ep.port in wanted:
-            return True
+            return None
         if ep.port in other:
-            self.report.error(
+            return self.report.error(
                 "E204",
                 f"dataflow {'starts at' if produce else 'ends at'} `{ep.model}.{ep.port}`,"
                 f" an {'input' if produce else 'output'} port",
@@ -155,9 +178,8 @@ class DataflowsReader(SlaReader):
                 help="a dataflow goes from an output port to an input port:"
                 " `producer.output -> consumer.input`",
             )
-            return False
         direction = "output" if produce else "input"
-        self.report.error(
+        return self.report.error(
             "E202",
             f"model `{ep.model}` has no {direction} port `{ep.port}`",
             span,
@@ -169,6 +191,5 @@ class DataflowsReader(SlaReader):
                 else f"declare it: `{direction}s: [{ep.port}]` in `{ep.model}`"
             ),
         )
-        return False
 
     # -- constraints --------------------------------------------------------

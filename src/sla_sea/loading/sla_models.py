@@ -62,16 +62,22 @@ class ModelsReader(SlaReader):
             ):
                 self._overlay(self.imported, key, value)
                 continue
+            before = self.report.count
             name = self.name(key, "model name")
             if name is None:
                 if isinstance(key, YScalar) and key.text:
-                    # Known by its text, so that references to it are not reported again.
-                    self.infos.setdefault(key.text, ModelInfo(key.text, key.span, None, None))
+                    # Known by its text, so that references to it are not reported again
+                    # (but noted on the name's error).
+                    cause = before if self.report.count > before else None
+                    info = ModelInfo(key.text, key.span, None, None, cause)
+                    self.infos.setdefault(key.text, info)
                 continue
-            before = self.report.count
             info = ModelInfo(name, key.span, None, None)
             self.infos[name] = info
             model = self._model(name, key, value, info)
+            unread = info.inputs is None or info.outputs is None
+            if unread and info.cause is None and self.report.count > before:
+                info.cause = before  # e.g. no definition: what references it wait for
             if model is not None and self.report.count == before:
                 self.models.append(model)
 
@@ -109,7 +115,10 @@ class ModelsReader(SlaReader):
                     secondary=[Label(f.values["period"].span, "period declared here")],
                 )
                 offset = None
+        before = self.report.count
         inputs, outputs = self._ports(name, f)
+        if inputs is None or outputs is None:
+            info.cause = before if self.report.count > before else None
         info.inputs = {p.name: p.span or key.span for p in inputs} if inputs is not None else None
         info.outputs = (
             {p.name: p.span or key.span for p in outputs} if outputs is not None else None

@@ -15,7 +15,7 @@ from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, Severity
 from sla_sea.outcome import Outcome
 from sla_sea.render.protocol import DEFAULT, RenderOptions
-from sla_sea.render.text import summary_line
+from sla_sea.render.text import summaries
 
 _COMMAND = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE: "notice"}
 
@@ -59,12 +59,14 @@ def render(
     del options  # nothing to choose in this format
     del sources  # annotations point at lines; GitHub shows the file itself
     lines: list[str] = []
+    shown: set[tuple[Diagnostic, ...]] = set()
     for o in outcomes:
+        if o.model_failed:
+            # A broken model stops every mapping with the same errors: annotate them once.
+            if o.errors in shown:
+                continue
+            shown.add(o.errors)
+            lines += [command(d, None) for d in o.errors]
+            continue
         lines += [command(d, o.mapping_file) for d in o.diagnostics]
-    for o in outcomes:
-        if o.report is None:
-            n = len(o.errors)
-            lines.append(f"ERROR: {o.mapping_file}: {n} input error{'s' * (n != 1)}")
-        else:
-            lines.append(f"{o.mapping_file}: {summary_line(o.report)}")
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n" + summaries(outcomes)

@@ -101,10 +101,15 @@ def _table(rows: list[list[str]], indent: str = "  ") -> list[str]:
 
 
 def summary_line(report: Report, style: Style = PLAIN) -> str:
-    """One line: the verdict for this mapping."""
+    """One line: the verdict for this mapping; the counts add up to the SLA's constraints."""
     n = len(report.constraints)
     bad = len(report.violated)
     name = f"{report.sla.name} on {report.sea.name}"
+    refused = len(report.sla.constraints) - n
+    if refused:
+        # Constraints an analysis limit refused (E304) are neither held nor violated.
+        what = f"{bad} violated, {n - bad} hold, {refused} not analysed (E304)"
+        return f"{style.error('FAIL')}: {name}: {what}"
     if report.ok:
         return f"{style.ok('ok')}: {name}: {n} constraint{'s' * (n != 1)} hold"
     errors = sum(1 for d in report.diagnostics if d.severity.value == "error")
@@ -181,7 +186,33 @@ def render_text(
         out.append("")
         out.append(style.bold("chain figures of the latency constraints (job chains [from, to])"))
         out.extend(chain_table(chains))
+        out.extend(_two_measures(report))
     return "\n".join(out) + "\n"
+
+
+def _two_measures(report: Report) -> list[str]:
+    """One line for the first latency 0..0 beside its non-zero data age: why both are right.
+
+    A latency ends where the consumer reads; a data age where the last job's
+    output is overwritten, which adds that model's period and its processor's
+    timestep (docs/semantics.md, section 8).
+    """
+    for r in report.constraints:
+        if not isinstance(r, LatencyResult) or r.chain is None or r.latency.max != 0:
+            continue
+        last = r.constraint.path.consumer
+        period = report.sla.model(last).period
+        step = report.sea.processor_of(last).timestep
+        if r.chain.max_data_age != r.latency.max + period + step:
+            continue
+        return [
+            f"  latency 0..0 but max data age {r.chain.max_data_age} (`{r.constraint.name}`): "
+            "the latency ends when the last model reads the data, the data age when that "
+            f"model's output is overwritten: 0 + {period} (period of `{last}`) + {step} "
+            f"(its processor's timestep) = {r.chain.max_data_age}; see docs/semantics.md, "
+            "section 8"
+        ]
+    return []
 
 
 def render(
@@ -212,12 +243,20 @@ def render(
 
 
 def summaries(outcomes: Sequence[Outcome], style: Style = PLAIN) -> str:
-    """One line per mapping: its verdict, or how many input errors stopped it."""
+    """One line per mapping: its verdict, or how many input errors stopped it.
+
+    A broken model file stops every mapping before it is read: one line names
+    the model file and says that the mappings were not checked.
+    """
     lines = []
+    unread = [o for o in outcomes if o.report is None and o.model_failed]
+    if unread:
+        lines.append(_model_failed(unread, style))
     for o in outcomes:
+        if o.report is None and o.model_failed:
+            continue
         if o.report is None:
             n = len(o.errors)
-            # Name the file(s) at fault: a broken model fails every mapping.
             files = sorted({d.span.file for d in o.errors if d.span} or {o.mapping_file})
             where = ", ".join(files)
             lines.append(
@@ -227,3 +266,17 @@ def summaries(outcomes: Sequence[Outcome], style: Style = PLAIN) -> str:
         else:
             lines.append(f"{o.mapping_file}: {summary_line(o.report, style)}")
     return "\n".join(lines) + "\n"
+
+
+def _model_failed(unread: Sequence[Outcome], style: Style) -> str:
+    model = unread[0].model_file
+    n = len(unread[0].errors)
+    files = sorted({d.span.file for d in unread[0].errors if d.span})
+    where = "the model file" if files in ([], [model]) else ", ".join(files)
+    mappings = [o.mapping_file for o in unread]
+    skipped = (
+        f"{mappings[0]} not checked"
+        if len(mappings) == 1
+        else f"{len(mappings)} mappings not checked: {', '.join(mappings)}"
+    )
+    return f"{style.error('ERROR')}: {model}: {n} input error{'s' * (n != 1)} in {where}; {skipped}"

@@ -186,24 +186,49 @@ def consumer_instants(offset: int, period: int, start: int, count: int) -> Itera
         t += period
 
 
-def check_instance_budget(count: int, what: str, max_instances: int, label: Label | None) -> None:
-    """Refuse, with the numbers, an enumeration larger than ``max_instances``."""
-    if count > max_instances:
-        raise AnalysisLimitError(
-            Diagnostic(
-                code="E304",
-                message=(
-                    f"{what} needs {count} instances per steady-state window, "
-                    f"more than the limit of {max_instances}"
-                ),
-                primary=label,
-                notes=("the window is the lcm of the periods involved",),
-                help=(
-                    "use harmonic periods (each dividing the next), "
-                    "or raise the limit with `--max-instances`"
-                ),
-            )
+def check_instance_budget(
+    count: int,
+    what: str,
+    max_instances: int,
+    label: Label | None,
+    *,
+    periods: Iterable[int] = (),
+    unit: int | None = None,
+) -> None:
+    """Refuse, with the numbers, an enumeration larger than ``max_instances``.
+
+    ``periods`` are those whose lcm is the window, ``unit`` the period of the
+    instances counted: the note then says how the count arises, and the help
+    proposes harmonic periods only where they would shrink the window.
+    """
+    if count <= max_instances:
+        return
+    distinct = sorted(set(periods))
+    note = "the window is the lcm of the periods involved"
+    if distinct and unit:
+        shown = ", ".join(str(p) for p in distinct)
+        note = (
+            f"the window is the lcm of the periods involved ({shown}): {lcm_of(distinct)}, "
+            f"which holds {count} instances of period {unit}"
         )
+    fix = f"raise the limit to what it needs: `--max-instances {count}`"
+    if len(distinct) > 1 and any(b % a for a, b in pairwise(distinct)):
+        fix += (
+            "; or make the periods harmonic (each dividing the next), which shrinks the "
+            "window to the largest period"
+        )
+    raise AnalysisLimitError(
+        Diagnostic(
+            code="E304",
+            message=(
+                f"{what} needs {count} instances per steady-state window, "
+                f"more than the limit of {max_instances}"
+            ),
+            primary=label,
+            notes=(note,),
+            help=fix,
+        )
+    )
 
 
 @dataclass(frozen=True, slots=True)
