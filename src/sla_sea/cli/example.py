@@ -41,6 +41,10 @@ EXAMPLES: dict[str, tuple[str, str]] = {
         "R-ROSACE as an SSP system structure (SystemStructure.ssd) and its constraints",
         "sla-check {dir}/model.yaml {dir}/mapping.yaml",
     ),
+    "masters": (
+        "one SSP file whose constraint holds under Ecos and FMPy and fails under libcosim",
+        "sla-check {dir}/model.yaml --master ecos",
+    ),
     "rrosace-fmi": (
         "builds R-ROSACE's FMUs with pythonfmu (needs `rrosace` beside it: `sla example all`)",
         "python {dir}/build_fmus.py fmus",
