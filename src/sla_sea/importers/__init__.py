@@ -224,6 +224,7 @@ def _fmu_structure(
             )
         )
         b.warnings.extend(info.warnings)
+        b.ignored.extend(info.ignored)
     structure = b.finish()
     # A bare FMU list has no connections: its unconnected inputs are expected.
     return Structure(
@@ -232,4 +233,5 @@ def _fmu_structure(
         structure.components,
         (),
         tuple(w for w in structure.warnings if w.code != "W404"),
+        ignored=structure.ignored,
     )

@@ -58,6 +58,8 @@ class FmuInfo:
     #: Parameters by causality (`parameter`, `calculatedParameter`, `structuralParameter`):
     #: what an SSP connection to one of them carries (initialisation values).
     others: Mapping[str, str] = field(default_factory=dict)
+    #: What the SLA does not use, for `sla import --verbose` ("3 parameters", "units").
+    ignored: tuple[str, ...] = ()
 
 
 def read_fmu(source: str | bytes, label: str, limits: LoadLimits = LoadLimits()) -> FmuInfo:
@@ -92,6 +94,7 @@ def describe(root: Element, label: str) -> FmuInfo:
     connectors: list[Connector] = []
     others: dict[str, str] = {}
     clocks: list[tuple[Timing, Timing | None]] = []
+    unused: dict[str, int] = {}
     variables = root.find("ModelVariables")
     for var in variables.children if variables is not None else ():
         if fmi3:
@@ -109,8 +112,10 @@ def describe(root: Element, label: str) -> FmuInfo:
         name = var.get("name")
         if causality in ("input", "output") and name:
             connectors.append(Connector(name, causality, vtype, var.span))  # type: ignore[arg-type]
-        elif causality in _PARAMETERS and name:
-            others[name] = causality
+        else:
+            if causality in _PARAMETERS and name:
+                others[name] = causality
+            unused[causality or "local"] = unused.get(causality or "local", 0) + 1
     period: Timing | None = None
     offset: Timing | None = None
     if clocks:
@@ -132,6 +137,12 @@ def describe(root: Element, label: str) -> FmuInfo:
             period = _suggested_step(experiment, label, warnings)
     if report.diagnostics:
         raise LoadError(report.diagnostics)
+    ignored = [f"{n} {kind} variable{'s' * (n != 1)} of `{label}`" for kind, n in unused.items()]
+    ignored += [
+        f"`{child.tag}` of `{label}`"
+        for child in root.children
+        if child.tag not in ("ModelVariables", "DefaultExperiment", "CoSimulation")
+    ]
     return FmuInfo(
         label,
         version,
@@ -140,7 +151,8 @@ def describe(root: Element, label: str) -> FmuInfo:
         offset,
         tuple(warnings),
         root.get("modelName") or "",
-        others,
+        others=others,
+        ignored=tuple(ignored),
     )
 
 

@@ -24,6 +24,7 @@ from sla_sea.importers.checks import Builder, note, time_value, unknown_construc
 from sla_sea.importers.fmu import FmuInfo
 from sla_sea.importers.ssp_connections import KINDS, Declared, Graph, Raw, RawEnd, resolve
 from sla_sea.importers.ssp_steps import (
+    OSP,
     Step,
     named_solvers,
     osp_annotations,
@@ -94,6 +95,10 @@ def read_ssd(
     for child in root.children:
         if child.tag not in ("System", "DefaultExperiment") and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, "`SystemStructureDescription`"))
+    _unused(root, "the SSD", b)
+    experiment = root.find("DefaultExperiment")
+    if experiment is not None:
+        _unused(experiment, "`DefaultExperiment`", b)
     system = root.find("System")
     if system is None:
         report.error(
@@ -167,6 +172,33 @@ def _system(system: Element, prefix: str, ctx: _Ctx, outer: _Enclosing) -> None:
         known = ("Connectors", "Elements", "Connections", "SignalDictionaries")
         if child.tag not in known and child.tag not in _QUIET:
             b.warnings.append(unknown_construct(child, f"system `{here or system.get('name')}`"))
+    _unused(system, f"system `{here or system.get('name')}`", b)
+
+
+#: What the tools' annotations hold that the reader uses (`ssp_steps`), by type.
+_READ = {
+    OSP: frozenset({"StepSizeHint", "Algorithm"}),
+    "org.openmodelica": frozenset({"SimulationInformation", "Annotations"}),
+    "org.open-simulation-platform": frozenset({"SimulationInformation"}),
+}
+
+
+def _unused(element: Element, where: str, b: Builder) -> None:
+    """List, for `--verbose`, the quietly skipped children of ``element`` (geometry, units...)."""
+    for child in element.children:
+        if child.tag not in _QUIET:
+            continue
+        if child.tag != "Annotations":
+            b.ignored.append(f"`{child.tag}` of {where} (line {child.span.line})")
+            continue
+        for ann in child.children:
+            kind = ann.get("type") or "?"
+            if kind not in _READ:
+                b.ignored.append(f"annotation `{kind}` of {where} (line {ann.span.line})")
+                continue
+            for inner in ann.children:
+                if inner.tag not in _READ[kind]:
+                    b.ignored.append(f"`{inner.tag}` of {where} ({kind}, line {inner.span.line})")
 
 
 def _step_of(system: Element, here: str, ctx: _Ctx, outer: _Enclosing) -> _Enclosing:
@@ -234,6 +266,13 @@ def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) ->
             )
     source = element.get("source")
     info = ctx.fmus(source) if source else None
+    if source and info is None:
+        b.absent_fmus.append(source)
+    if info is not None:
+        b.ignored.extend(info.ignored)
+    _unused(element, f"component `{name}`", b)
+    for conn in _children(element, "Connectors"):
+        _unused(conn, f"connector `{name}.{conn.get('name') or ''}`", b)
     known = bool(declared) or info is not None
     if not declared and info is not None:
         connectors = list(info.connectors)
