@@ -7,8 +7,10 @@ with every figure, :func:`is_valid` answers yes or no. All are pure.
 
 from __future__ import annotations
 
-from collections.abc import Collection, Iterator
+from collections.abc import Callable, Collection, Iterable, Iterator
 from dataclasses import dataclass, replace
+from functools import partial
+from typing import TYPE_CHECKING
 
 from sla_sea.analysis.chains import ChainMetrics, chain_metrics
 from sla_sea.analysis.coincidence import (
@@ -17,18 +19,18 @@ from sla_sea.analysis.coincidence import (
     check_coincidence,
 )
 from sla_sea.analysis.exchange import exchange_warnings
-from sla_sea.analysis.explain import explain
 from sla_sea.analysis.future import future_warnings
-from sla_sea.analysis.graph import GraphIndex, graph_index
-from sla_sea.analysis.hints import MoveVetter
 from sla_sea.analysis.latency import PathLatency, dataflow_latency, path_latency, scan_path
 from sla_sea.analysis.report import Report
-from sla_sea.analysis.verdicts import LatencyResult
+from sla_sea.analysis.verdicts import ConstraintResult, LatencyResult
 from sla_sea.analysis.wiring import port_warnings
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label, Severity
 from sla_sea.model import Dataflow, LatencyConstraint, Sea, Sla
 from sla_sea.semantics.chain import DEFAULT_MAX_INSTANCES
 from sla_sea.semantics.clock import hyperperiod
+
+if TYPE_CHECKING:
+    from sla_sea.analysis.graph import GraphIndex
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,16 +101,7 @@ def check(
     dataflows = tuple(dataflow_latency(sla, sea, df) for df in sla.dataflows)
     index = _Index(sla)
     results, limits, paths = _evaluate(sla, sea, opts, index, with_paths=True)
-    vetter = (
-        MoveVetter(
-            sla,
-            sea,
-            _violations(results),
-            lambda new, names: _violations(_evaluate(sla, new, opts, index, only=names)[0]),
-        )
-        if opts.verify_help
-        else None
-    )
+    explain = _explainer(sla, sea, opts, index, results)
     # The importer (W404) or the master's profile (W411) already warned about a
     # configuration's unconnected inputs.
     imported = {d.span for d in sla.warnings if d.code in ("W404", "W411")}
@@ -120,7 +113,7 @@ def check(
         *(d for d in port_warnings(sla) if d.code != "W407" or d.span not in imported),
     ]
     for r in results:
-        diagnostics.extend(explain(sla, sea, r, vetter=vetter))
+        diagnostics.extend(explain(r))
         diagnostics.extend(_warnings(r))
     return Report(
         sla=sla,
@@ -131,6 +124,37 @@ def check(
         constraints=tuple(results),
         diagnostics=tuple(sorted(diagnostics, key=lambda d: d.sort_key)),
     )
+
+
+def _explainer(
+    sla: Sla,
+    sea: Sea,
+    opts: CheckOptions,
+    index: _Index,
+    results: list[LatencyResult | CoincidenceResult],
+) -> Callable[[ConstraintResult], Iterable[Diagnostic]]:
+    """What each verdict adds to the report: its explanation, if violated.
+
+    The explanation machinery (:mod:`sla_sea.analysis.explain`, the moves of
+    :mod:`sla_sea.analysis.hints` and their re-checks) is a lazy boundary: a check
+    in which every constraint holds, the usual run of a CI gate, does not load it.
+    """
+    if all(r.ok for r in results):
+        return lambda r: ()
+    from sla_sea.analysis.explain import explain  # noqa: PLC0415 - lazy boundary (above)
+    from sla_sea.analysis.hints import MoveVetter  # noqa: PLC0415
+
+    vetter = (
+        MoveVetter(
+            sla,
+            sea,
+            _violations(results),
+            lambda new, names: _violations(_evaluate(sla, new, opts, index, only=names)[0]),
+        )
+        if opts.verify_help
+        else None
+    )
+    return partial(explain, sla, sea, vetter=vetter)
 
 
 def _violations(results: list[LatencyResult | CoincidenceResult]) -> dict[str, float]:
@@ -148,6 +172,9 @@ class _Index:
 
     def get(self) -> GraphIndex:
         if self._index is None:
+            # The graph algorithms serve `from:` groups only: loaded with the first.
+            from sla_sea.analysis.graph import graph_index  # noqa: PLC0415
+
             self._index = graph_index(self._sla)
         return self._index
 

@@ -21,10 +21,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
+from typing import TYPE_CHECKING
 
-from sla_sea.analysis.graph import GraphIndex, simple_paths
-from sla_sea.analysis.origins import OriginPropagator
-from sla_sea.analysis.pathdag import PathLimitError, path_dag
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
 from sla_sea.model import CoincidenceConstraint, Dataflow, Path, Sea, Sla
 from sla_sea.semantics.chain import (
@@ -40,6 +38,10 @@ from sla_sea.semantics.chain import (
 )
 from sla_sea.semantics.clock import lcm_of
 from sla_sea.semantics.readrule import Placement, placement
+
+if TYPE_CHECKING:
+    from sla_sea.analysis.graph import GraphIndex
+    from sla_sea.analysis.origins import OriginPropagator
 
 #: Default cap on the simple segments inside one cycle of a ``from:`` group
 #: (the paths themselves are never enumerated).
@@ -112,6 +114,8 @@ def group_paths(
     """
     if constraint.source is None:
         return constraint.paths
+    from sla_sea.analysis.graph import simple_paths  # noqa: PLC0415 - `from:` groups only
+
     out: list[Path] = []
     for p in simple_paths(sla, constraint.source, constraint.consumer, inputs=constraint.inputs):
         out.append(p)
@@ -279,6 +283,11 @@ def _check_from(
     max_segments: int,
     index: GraphIndex | None,
 ) -> CoincidenceResult:
+    # The `from:` machinery (graph algorithms, the path DAG, origin propagation)
+    # is a lazy boundary: an SLA without a `from:` group does not load it.
+    from sla_sea.analysis.origins import OriginPropagator  # noqa: PLC0415
+    from sla_sea.analysis.pathdag import PathLimitError, path_dag  # noqa: PLC0415
+
     assert constraint.source is not None
     label = Label(constraint.span, "constraint declared here") if constraint.span else None
     try:

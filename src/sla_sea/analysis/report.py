@@ -9,7 +9,6 @@ A :class:`Report` is frozen data. Its JSON form, a stable contract
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from typing import Any
 
@@ -77,6 +76,10 @@ class Report:
         }
 
     def to_json(self, *, indent: int | None = 2) -> str:
+        # `json` (and its regexes) is loaded when a report is serialised: the text
+        # report of a check does not need it.
+        import json  # noqa: PLC0415
+
         return json.dumps(self.to_dict(), indent=indent)
 
     def to_records(self, what: str = "dataflows") -> list[dict[str, Any]]:

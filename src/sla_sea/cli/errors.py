@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import traceback
 from collections.abc import Callable, Sequence
 
 from sla_sea import __version__
@@ -80,6 +79,8 @@ def guarded(run: Callable[[], int], argv: Sequence[str]) -> int:
         raise
     except Exception as exc:
         if debug:
-            traceback.print_exc(file=sys.stderr)
+            # The interpreter's own printer (in C): the `traceback` module, with
+            # `linecache`, `tokenize` and `textwrap`, stays out of every run that works.
+            sys.__excepthook__(type(exc), exc, exc.__traceback__)
         sys.stderr.write(internal_error_message(exc, hint=not debug))
         return EXIT_INTERNAL

@@ -7,7 +7,6 @@ after an exact case-insensitive match (``Period`` is surely ``period``).
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 #: Below this similarity a suggestion is more likely to confuse than help.
@@ -21,6 +20,10 @@ def closest(word: str, candidates: Iterable[str], *, cutoff: float = CUTOFF) -> 
     for c in pool:
         if c.lower() == lowered:
             return c
+    # difflib is loaded by the first misspelt name: input that loads cleanly,
+    # the usual case, never needs it.
+    import difflib  # noqa: PLC0415
+
     matches = difflib.get_close_matches(word, pool, n=1, cutoff=cutoff)
     return matches[0] if matches else None
 
