@@ -1,6 +1,6 @@
 """What ``sla-check`` on R-ROSACE costs as a process, against the floor of any such tool.
 
-Usage: ``python benchmarks/bench_startup.py [--pairs 11] [--no-bytecode] [--top 10]``.
+Usage: ``python benchmarks/bench_startup.py [--pairs 11] [--no-bytecode] [--facts]``.
 
 The floor is ``python -c "import yaml, argparse, dataclasses, typing"``: what any
 Python tool that parses YAML with PyYAML and uses argparse, dataclasses and
@@ -9,7 +9,9 @@ console script (the one beside this interpreter, not a version manager's shim)
 on ``examples/rrosace/model.yaml`` with one mapping and ``-q``. Both run as
 processes, in alternating pairs (floor, tool), so that a change of load on a
 shared machine hits both sides of a pair; the figure is the median over the
-pairs of tool / floor, printed with its range, for a mapping where every
+pairs of tool / floor (wall time), printed with its range and with the same
+ratio of CPU time (user + system: what the process itself spent, which another
+job's load on a shared machine changes much less), for a mapping where every
 constraint holds (``centralized``) and one where ten are violated
 (``distributed``, which also builds the explanations).
 
@@ -18,11 +20,18 @@ package's bytecode is compiled first, as ``pip install`` does, so that the run
 measures a start-up and not a compilation; ``--no-bytecode`` runs a copy of the
 package without bytecode and with ``PYTHONDONTWRITEBYTECODE=1``, which compiles
 every module of ``sla_sea`` at every start (the standard library keeps its
-cache). One ``-X importtime`` run per mapping then prints what the check
+cache). ``-X importtime`` (``--importtime-runs`` runs, medians) then shows what the check
 imports: ``sla_sea`` modules, other modules, third-party packages (expected:
 ``yaml`` alone, plus whatever ``site`` loads for the environment), the import
 time of the ``sla_sea`` modules, and the ``--top`` modules by their own import
 time (a module's own time, as ``-X importtime`` reports it, children excluded).
+
+``--facts`` adds what the interpreter's own options and the environment cost,
+each as a median ratio to the floor over alternating pairs: an empty
+interpreter, without ``site`` (``-S``), with the frozen standard-library
+modules turned off (``-X frozen_modules=off``), the floor plus
+``importlib.metadata`` (which older console-script wrappers import to find the
+entry point).
 """
 
 from __future__ import annotations
@@ -30,12 +39,14 @@ from __future__ import annotations
 import argparse
 import compileall
 import os
+import resource
 import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,24 +66,46 @@ def check_command() -> list[str]:
     return [found] if found else [sys.executable, "-m", "sla_sea", "check"]
 
 
-def _wall(argv: list[str], env: dict[str, str]) -> float:
+def _run(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall seconds and CPU seconds (user + system) of one process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(argv, env=env, capture_output=True, check=False)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
 
 
-def pairs(tool: list[str], env: dict[str, str], n: int) -> tuple[list[float], list[float]]:
-    """``n`` alternating (floor, tool) wall times, after one unrecorded pair."""
-    _wall(FLOOR, env), _wall(tool, env)
+def pairs(
+    tool: list[str], env: dict[str, str], n: int
+) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """``n`` alternating (floor, tool) runs (wall, CPU), after one unrecorded pair."""
+    _run(FLOOR, env), _run(tool, env)
     floor, check = [], []
     for _ in range(n):
-        floor.append(_wall(FLOOR, env))
-        check.append(_wall(tool, env))
+        floor.append(_run(FLOOR, env))
+        check.append(_run(tool, env))
     return floor, check
 
 
-def imports(tool: list[str], env: dict[str, str]) -> dict[str, int]:
-    """Each module the tool imports, with its own import time (us), from ``-X importtime``."""
+def ratio_line(floor: list[tuple[float, float]], other: list[tuple[float, float]]) -> str:
+    """The median ratio of the pairs' wall times, their range, and the same of CPU times."""
+    wall = [o[0] / f[0] for f, o in zip(floor, other, strict=True)]
+    cpu = [o[1] / f[1] for f, o in zip(floor, other, strict=True)]
+    floor_ms = statistics.median(f[0] for f in floor) * 1000
+    other_ms = statistics.median(o[0] for o in other) * 1000
+    return (
+        f"{statistics.median(wall):.2f} (median of {len(wall)} pairs, range "
+        f"{min(wall):.2f}-{max(wall):.2f}); CPU time {statistics.median(cpu):.2f} "
+        f"({min(cpu):.2f}-{max(cpu):.2f}); floor {floor_ms:.0f} ms, this {other_ms:.0f} ms"
+    )
+
+
+def imports(tool: list[str], env: dict[str, str], runs: int = 1) -> dict[str, int]:
+    """Each module the tool imports, with its median own import time (us) over ``runs``."""
+    if runs > 1:
+        each = [imports(tool, env) for _ in range(runs)]
+        return {m: int(statistics.median(r.get(m, 0) for r in each)) for m in each[0]}
     # The same command under this interpreter: a script path, or `-m sla_sea check`.
     argv = tool[1:] if tool[0] == sys.executable else tool
     proc = subprocess.run(
@@ -90,20 +123,26 @@ def imports(tool: list[str], env: dict[str, str]) -> dict[str, int]:
     return modules
 
 
+def _third_party(modules: Iterable[str]) -> set[str]:
+    tops = {m.split(".")[0] for m in modules}
+    # `copy` probes for Jython's `org.python.core`: a failed import, still listed.
+    return {t for t in tops - set(sys.stdlib_module_names) - {"sla_sea", "org"} if t[0] != "_"}
+
+
 def describe(modules: dict[str, int], floor: dict[str, int], top: int) -> list[str]:
     own = sorted(m for m in modules if m.split(".")[0] == "sla_sea")
     others = set(modules) - set(own)
-    tops = {m.split(".")[0] for m in others}
-    third = sorted(t for t in tops - set(sys.stdlib_module_names) if t[0] != "_")
+    # What `site` imports for this environment (.pth hooks, sitecustomize) every process pays.
+    site = _third_party(imports([sys.executable, "-c", "pass"], dict(os.environ)))
+    third = sorted(_third_party(others) - site)
     beyond = sorted(others - set(floor))
     ms = sum(modules[m] for m in own) / 1000
     lines = [
         f"  sla_sea modules imported: {len(own)} ({ms:.1f} ms of import, -X importtime)",
         f"  other modules imported:   {len(others)}, of which {len(beyond)} not in the floor: "
         + (", ".join(beyond) or "-"),
-        # `site` imports some for the environment (.pth hooks, sitecustomize), and
-        # `copy` probes for Jython's `org.python.core` (a failed import, still listed).
-        f"  third-party top-level names: {', '.join(third) or '-'}",
+        f"  third-party packages:     {', '.join(third) or '-'}"
+        f" (and site's, in every process: {', '.join(sorted(site)) or '-'})",
         f"  top {top} by own import time:",
     ]
     ranked = sorted(modules.items(), key=lambda kv: -kv[1])[:top]
@@ -111,11 +150,25 @@ def describe(modules: dict[str, int], floor: dict[str, int], top: int) -> list[s
     return lines
 
 
+def facts(env: dict[str, str], n: int) -> None:
+    """What interpreter options and the environment cost, as ratios to the floor."""
+    cases = {
+        "python -c pass": [sys.executable, "-c", "pass"],
+        "python -S -c pass (no site)": [sys.executable, "-S", "-c", "pass"],
+        "floor, -X frozen_modules=off": [sys.executable, "-X", "frozen_modules=off", *FLOOR[1:]],
+        "floor + import importlib.metadata": [*FLOOR[:2], FLOOR[2] + ", importlib.metadata"],
+    }
+    for name, argv in cases.items():
+        print(f"  {name} / floor = {ratio_line(*pairs(argv, env, n))}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--pairs", type=int, default=11)
     parser.add_argument("--no-bytecode", action="store_true")
     parser.add_argument("--top", type=int, default=10)
+    parser.add_argument("--importtime-runs", type=int, default=5)
+    parser.add_argument("--facts", action="store_true")
     args = parser.parse_args()
     env = dict(os.environ)
     with tempfile.TemporaryDirectory() as tmp:
@@ -138,15 +191,12 @@ def main() -> None:
         for name in MAPPINGS:
             mapping = EXAMPLE / "mappings" / f"{name}.yaml"
             tool = [*command, str(EXAMPLE / "model.yaml"), str(mapping), "-q"]
-            floor, check = pairs(tool, env, args.pairs)
-            ratios = [c / f for f, c in zip(floor, check, strict=True)]
-            print(
-                f"{name}: sla-check / floor = {statistics.median(ratios):.2f} "
-                f"(median of {args.pairs} pairs, range {min(ratios):.2f}-{max(ratios):.2f}); "
-                f"floor {statistics.median(floor) * 1000:.0f} ms, "
-                f"sla-check {statistics.median(check) * 1000:.0f} ms"
-            )
-            print("\n".join(describe(imports(tool, env), imports(FLOOR, env), args.top)))
+            print(f"{name}: sla-check / floor = {ratio_line(*pairs(tool, env, args.pairs))}")
+            found = imports(tool, env, args.importtime_runs)
+            print("\n".join(describe(found, imports(FLOOR, env), args.top)))
+        if args.facts:
+            print("facts (tool / floor, alternating pairs):")
+            facts(env, args.pairs)
 
 
 if __name__ == "__main__":

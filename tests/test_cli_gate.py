@@ -119,6 +119,33 @@ class TestOutput:
         """--quiet drops the explanations and keeps one summary line per mapping."""
         assert run(capsys, MODEL, P1, P2, "--quiet")[:2] == (1, f"{SUMMARY1}\n{SUMMARY2}\n")
 
+    def test_quiet_text_does_not_verify_moves_it_never_prints(
+        self, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    ) -> None:
+        """`-q` text shows verdicts only: no `help:` move is re-checked, and the verdicts,
+        summaries and exit code are those of the full run; `-q -o` and other formats
+        still verify (the report they write shows the moves)."""
+        from sla_sea.analysis.hints import MoveVetter
+
+        vetted: list[str] = []
+        real = MoveVetter.vet
+
+        def spy(self: MoveVetter, move: object, target: str) -> object:
+            vetted.append(target)
+            return real(self, move, target)  # type: ignore[arg-type]
+
+        monkeypatch.setattr(MoveVetter, "vet", spy)
+        rrosace = ("examples/rrosace/model.yaml", "examples/rrosace/mappings/distributed.yaml")
+        quiet = run(capsys, *rrosace, "-q")[:2]
+        assert vetted == []
+        full = run(capsys, *rrosace)[:2]
+        assert vetted, "the full report verifies the moves it proposes"
+        headline = full[1].splitlines()[0]  # one mapping: its summary heads the report
+        assert (full[0], quiet) == (1, (1, f"{rrosace[1]}: {headline}\n"))
+        vetted.clear()
+        run(capsys, *rrosace, "-q", "--format", "json")
+        assert vetted
+
     def test_output_file_gets_report_terminal_gets_summary(
         self, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
     ) -> None:

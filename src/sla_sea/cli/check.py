@@ -173,7 +173,15 @@ def _master(args: argparse.Namespace) -> MasterChoice | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
+    fmt = args.format
+    if fmt == "auto":
+        fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    # `-q` text prints the verdicts alone: the moves a `help:` would propose are
+    # never shown, so they are not re-checked (the verdicts do not depend on them).
+    verdicts_only = args.quiet and fmt == "text" and not args.output
+    options = CheckOptions(
+        max_instances=args.max_instances, max_paths=args.max_paths, verify_help=not verdicts_only
+    )
     limits = LoadLimits(
         max_bytes=args.max_bytes, max_nodes=args.max_nodes, max_depth=args.max_depth
     )
@@ -182,9 +190,6 @@ def run(args: argparse.Namespace) -> int:
     outcomes, sources = run_check(
         args.model, list(args.mappings), options, limits, master=_master(args)
     )
-    fmt = args.format
-    if fmt == "auto":
-        fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     color = _use_color(args, sys.stdout)
     style = Style(color=color)
     code = max(outcome_code(o, strict=args.strict) for o in outcomes)
