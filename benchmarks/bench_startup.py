@@ -60,10 +60,7 @@ def check_command() -> list[str]:
     # pyenv's shim on PATH is a bash script that re-resolves the interpreter
     # (about 100 ms by itself); the script beside the interpreter is what it runs.
     beside = Path(sys.executable).parent / "sla-check"
-    if beside.exists():
-        return [str(beside)]
-    found = shutil.which("sla-check")
-    return [found] if found else [sys.executable, "-m", "sla_sea", "check"]
+    return [str(beside)] if beside.exists() else [sys.executable, "-m", "sla_sea", "check"]
 
 
 def _run(argv: list[str], env: dict[str, str]) -> tuple[float, float]:

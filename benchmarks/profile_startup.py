@@ -10,7 +10,10 @@ other jobs on a shared machine change much less than wall time): the floor's imp
 in ``dataclasses``' class processing), regular-expression compilation, and the
 rest (module bodies, the import system); building the argument parsers and
 parsing; loading and checking (``app.run_check``); rendering the ``-q`` text;
-and the cyclic garbage collector's time over all of it. Medians over
+and the cyclic garbage collector's time over all of it; and the ``--top``
+modules by their own CPU time at import (what ``-X importtime`` reports as a
+module's own time, in CPU time, so that another job's time slices do not land
+in whichever module is running). Medians over
 ``--runs``. Then, in this process, what one dataclass costs to create under
 each decorator option the code could use (5 fields, 200 classes each).
 """
@@ -19,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import compileall
+import json
 import os
 import statistics
 import subprocess
@@ -32,8 +36,23 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "rrosace"
 
 CHILD = r"""
-import gc, sys, time
+import gc, json, sys, time
+import _frozen_importlib as bootstrap
 t = time.process_time
+# Each module's own CPU time, its imports excluded: -X importtime's figure in CPU time.
+own, stack = {}, []
+load = bootstrap._load_unlocked
+def timed_load(spec):
+    stack.append([t(), 0.0])
+    try:
+        return load(spec)
+    finally:
+        start, children = stack.pop()
+        total = t() - start
+        own[spec.name] = total - children
+        if stack:
+            stack[-1][1] += total
+bootstrap._load_unlocked = timed_load
 spent = {"gc": 0.0, "dataclasses": 0.0, "re": 0.0}
 started = []
 gc.callbacks.append(
@@ -81,6 +100,7 @@ cli.check_main(sys.argv[1:])
 print(t1 - t0, t2 - t1, spent["dataclasses"], spent["re"], classes, marks["run start"] - t2,
       marks["run_check"] - marks["run_check start"], marks["render"] - marks["render start"],
       spent["gc"], file=sys.stderr)
+print(json.dumps(own), file=sys.stderr)
 """
 
 
@@ -115,6 +135,7 @@ def per_class(make: object, n: int = 200) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--runs", type=int, default=9)
+    parser.add_argument("--top", type=int, default=10)
     args = parser.parse_args()
     compileall.compile_dir(ROOT / "src" / "sla_sea", quiet=1)
     env = dict(
@@ -134,7 +155,8 @@ def main() -> None:
     )
     for mapping in ("centralized", "distributed"):
         argv = [str(EXAMPLE / "model.yaml"), str(EXAMPLE / "mappings" / f"{mapping}.yaml"), "-q"]
-        rows = []
+        rows: list[list[float]] = []
+        owns: list[dict[str, float]] = []
         for _ in range(args.runs):
             out = subprocess.run(
                 [sys.executable, "-c", CHILD, *argv],
@@ -143,12 +165,18 @@ def main() -> None:
                 text=True,
                 check=True,
             )
-            rows.append([float(x) for x in out.stderr.split()])
+            figures, modules = out.stderr.splitlines()[-2:]
+            rows.append([float(x) for x in figures.split()])
+            owns.append(json.loads(modules))
         print(f"{mapping} (median of {args.runs} processes):")
         for i, name in enumerate(names):
             value = statistics.median(r[i] for r in rows)
             shown = f"{value:.0f}" if name == "classes" else f"{value * 1000:6.1f} ms"
             print(f"  {name:40s} {shown}")
+        median = {m: statistics.median(o.get(m, 0.0) for o in owns) for m in owns[0]}
+        print(f"  top {args.top} modules by own CPU time at import (their imports excluded):")
+        for m, value in sorted(median.items(), key=lambda kv: -kv[1])[: args.top]:
+            print(f"    {value * 1000:6.2f} ms  {m}")
     print("one dataclass of 5 fields, created (ms of CPU time):")
     cases = {
         "@dataclass(frozen=True, slots=True)": lambda: fields_class(frozen=True, slots=True),

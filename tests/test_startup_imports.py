@@ -11,6 +11,7 @@ decision, made by changing this list and measuring the start-up again with
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -86,9 +87,12 @@ _LIST = "import sys; print('\\n'.join(sorted(sys.modules)), file=sys.stderr)"
 
 
 def _modules(code: str) -> set[str]:
+    # Under GitHub Actions `sla-check` picks the github format: the text gate is pinned here.
+    env = {k: v for k, v in os.environ.items() if k != "GITHUB_ACTIONS"}
     done = subprocess.run(
         [sys.executable, "-c", f"{code}\n{_LIST}"],
         cwd=ROOT,
+        env=env,
         capture_output=True,
         text=True,
         timeout=120,
