@@ -29,6 +29,7 @@ CHECK_MODULES = frozenset(
         "sla_sea.analysis.coincidence",
         "sla_sea.analysis.contract",
         "sla_sea.analysis.exchange",
+        "sla_sea.analysis.future",
         "sla_sea.analysis.latency",
         "sla_sea.analysis.report",
         "sla_sea.analysis.verdicts",
@@ -38,6 +39,7 @@ CHECK_MODULES = frozenset(
         "sla_sea.cli.chains",
         "sla_sea.cli.check",
         "sla_sea.cli.errors",
+        "sla_sea.cli.options",
         "sla_sea.diagnostics",
         "sla_sea.loader",
         "sla_sea.loading",
@@ -68,6 +70,7 @@ CHECK_MODULES = frozenset(
         "sla_sea.semantics.chain",
         "sla_sea.semantics.clock",
         "sla_sea.semantics.readrule",
+        "sla_sea.semantics.valuetime",
         "sla_sea.source",
     }
 )

@@ -28,15 +28,6 @@ COMMANDS: dict[str, str] = {
     "example": "sla_sea.cli.example",
 }
 
-COMMAND_HELP: dict[str, str] = {
-    "check": "check an SLA's constraints under one or more SEA mappings",
-    "allocate": "search partitions and mappings that satisfy every constraint (ILP)",
-    "simulate": "run the model implementations under an SEA",
-    "plot": "draw the predicted execution timeline",
-    "import": "write model.yaml (and mapping.yaml) from an SSP, OSP-IS or FMU configuration",
-    "example": "write a bundled example (R-ROSACE, Fig. 9, ...) into a folder",
-}
-
 
 def _available(name: str) -> bool:
     try:
@@ -67,11 +58,11 @@ def _main(args_list: list[str], check_prog: str | None) -> int:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     # Build only the parser of the requested command: importing every command
-    # module would cost start-up time that `sla check` must not pay.
+    # module would cost start-up time that `sla check` must not pay, and so would
+    # parsers for the others (about 1 ms): with a command named, no message lists them.
     wanted = args_list[0] if args_list and args_list[0] in COMMANDS else None
     for name, module_name in COMMANDS.items():
         if wanted is not None and name != wanted:
-            sub.add_parser(name, help=COMMAND_HELP[name])
             continue
         if not _available(name):
             continue
