@@ -122,9 +122,9 @@ class TestOutput:
     def test_quiet_text_does_not_verify_moves_it_never_prints(
         self, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
     ) -> None:
-        """`-q` text shows verdicts only: no `help:` move is re-checked, and the verdicts,
-        summaries and exit code are those of the full run; `-q -o` and other formats
-        still verify (the report they write shows the moves)."""
+        """`-q` text shows verdicts only: no violation is explained, no `help:` move is
+        re-checked, and the summaries and exit code are those of the full run; `-q -o`
+        and other formats still explain and verify (the report they write shows it)."""
         from sla_sea.analysis.hints import MoveVetter
 
         vetted: list[str] = []
@@ -142,6 +142,8 @@ class TestOutput:
         assert vetted, "the full report verifies the moves it proposes"
         headline = full[1].splitlines()[0]  # one mapping: its summary heads the report
         assert (full[0], quiet) == (1, (1, f"{rrosace[1]}: {headline}\n"))
+        # The same verdicts with --strict (the explanations are errors, not warnings).
+        assert run(capsys, *rrosace, "-q", "--strict")[:2] == quiet
         vetted.clear()
         run(capsys, *rrosace, "-q", "--format", "json")
         assert vetted

@@ -7,9 +7,11 @@ timestep (10) late.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from sla_sea import check, load_sea_text, load_sla_text
+from sla_sea import CheckOptions, check, load_sea, load_sea_text, load_sla, load_sla_text
 from sla_sea.analysis.hints import Move, apply_move
 from sla_sea.analysis.report import Report
 from sla_sea.analysis.verdicts import LatencyResult
@@ -229,3 +231,19 @@ class TestImpossibleMove:
         assert any(
             n.startswith("move `B` to processor `lp1`, before `C` is not possible") for n in e.notes
         )
+
+
+def test_without_explanations_the_verdicts_stay_and_only_their_diagnostics_go() -> None:
+    """`CheckOptions(explain=False)` (what `sla-check -q` asks for): the same verdicts,
+    figures and other diagnostics; each violated constraint loses its explanation."""
+    root = Path(__file__).resolve().parent.parent / "examples" / "rrosace"
+    sla = load_sla(root / "model.yaml")
+    sea = load_sea(root / "mappings" / "distributed.yaml", sla)
+    full = check(sla, sea)
+    lean = check(sla, sea, options=CheckOptions(explain=False))
+    assert lean.constraints == full.constraints
+    assert (lean.ok, lean.dataflows, lean.paths) == (full.ok, full.dataflows, full.paths)
+    assert set(lean.diagnostics) <= set(full.diagnostics)
+    gone = [d for d in full.diagnostics if d not in lean.diagnostics]
+    assert len(gone) == len(full.violated) == 10
+    assert all(d.severity.value == "error" for d in gone)

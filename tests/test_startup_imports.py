@@ -106,9 +106,10 @@ def _modules(code: str) -> set[str]:
     return set(lines)
 
 
-def _check_modules(mapping: str) -> tuple[set[str], set[str]]:
-    """The ``sla_sea`` modules and the other modules beyond the floor of ``sla-check -q``."""
-    argv = ["sla-check", str(RROSACE / "model.yaml"), str(RROSACE / "mappings" / mapping), "-q"]
+def _check_modules(mapping: str, *options: str) -> tuple[set[str], set[str]]:
+    """The ``sla_sea`` modules and the other modules beyond the floor of ``sla-check``."""
+    argv = ["sla-check", str(RROSACE / "model.yaml"), str(RROSACE / "mappings" / mapping)]
+    argv += options
     check = _modules(
         f"import sys; sys.argv = {argv!r}\nfrom sla_sea.cli import check_main\ncode = check_main()"
     )
@@ -118,11 +119,18 @@ def _check_modules(mapping: str) -> tuple[set[str], set[str]]:
 
 
 def test_a_check_that_holds_loads_the_pinned_modules() -> None:
-    own, extra = _check_modules("centralized.yaml")
+    own, extra = _check_modules("centralized.yaml", "-q")
     assert own == CHECK_MODULES, (
         f"new on the checker path: {sorted(own - CHECK_MODULES)}; "
         f"no longer loaded: {sorted(CHECK_MODULES - own)}"
     )
+    assert extra <= STDLIB_EXTRA, f"beyond the floor: {sorted(extra - STDLIB_EXTRA)}"
+
+
+def test_a_quiet_violated_check_loads_the_same() -> None:
+    """`-q` prints the verdicts alone: no explanation is built, none is loaded."""
+    own, extra = _check_modules("distributed.yaml", "-q")
+    assert own == CHECK_MODULES, f"new: {sorted(own - CHECK_MODULES)}"
     assert extra <= STDLIB_EXTRA, f"beyond the floor: {sorted(extra - STDLIB_EXTRA)}"
 
 

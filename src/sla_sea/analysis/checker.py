@@ -43,6 +43,11 @@ class CheckOptions:
     #: :mod:`sla_sea.analysis.hints`); without it no move is proposed, which a caller
     #: that needs only the verdicts (the allocator's loop) may prefer.
     verify_help: bool = True
+    #: Explain each violated constraint (the hop to blame, a `help:`); without it a
+    #: violation keeps its verdict and figures but gets no diagnostic, and the
+    #: explanation machinery is not loaded, for a caller that shows only the
+    #: verdicts (``sla-check -q``).
+    explain: bool = True
 
 
 def check_latency(
@@ -137,9 +142,10 @@ def _explainer(
 
     The explanation machinery (:mod:`sla_sea.analysis.explain`, the moves of
     :mod:`sla_sea.analysis.hints` and their re-checks) is a lazy boundary: a check
-    in which every constraint holds, the usual run of a CI gate, does not load it.
+    in which every constraint holds, the usual run of a CI gate, or one that shows
+    only its verdicts (``CheckOptions.explain``) does not load it.
     """
-    if all(r.ok for r in results):
+    if not opts.explain or all(r.ok for r in results):
         return lambda r: ()
     from sla_sea.analysis.explain import explain  # noqa: PLC0415 - lazy boundary (above)
     from sla_sea.analysis.hints import MoveVetter  # noqa: PLC0415

@@ -176,11 +176,12 @@ def run(args: argparse.Namespace) -> int:
     fmt = args.format
     if fmt == "auto":
         fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    # `-q` text prints the verdicts alone: the moves a `help:` would propose are
-    # never shown, so they are not re-checked (the verdicts do not depend on them).
+    # `-q` text prints the verdicts alone: the explanations of the violations (and
+    # the moves their `help:` would propose) are never shown, so they are not built;
+    # the verdicts and the exit code do not depend on them.
     verdicts_only = args.quiet and fmt == "text" and not args.output
     options = CheckOptions(
-        max_instances=args.max_instances, max_paths=args.max_paths, verify_help=not verdicts_only
+        max_instances=args.max_instances, max_paths=args.max_paths, explain=not verdicts_only
     )
     limits = LoadLimits(
         max_bytes=args.max_bytes, max_nodes=args.max_nodes, max_depth=args.max_depth
