@@ -13,7 +13,7 @@ pairs of tool / floor (wall time), printed with its range and with the same
 ratio of CPU time (user + system: what the process itself spent, which another
 job's load on a shared machine changes much less), for a mapping where every
 constraint holds (``centralized``) and one where ten are violated
-(``distributed``, which also builds the explanations).
+(``distributed``).
 
 Both import this checkout (``src/`` first on ``PYTHONPATH``). By default the
 package's bytecode is compiled first, as ``pip install`` does, so that the run
