@@ -42,6 +42,7 @@ from sla_sea.semantics.readrule import Placement, placement
 if TYPE_CHECKING:
     from sla_sea.analysis.graph import GraphIndex
     from sla_sea.analysis.origins import OriginPropagator
+    from sla_sea.analysis.pathdag import PathDag
 
 #: Default cap on the simple segments inside one cycle of a ``from:`` group
 #: (the paths themselves are never enumerated).
@@ -286,27 +287,9 @@ def _check_from(
     # The `from:` machinery (graph algorithms, the path DAG, origin propagation)
     # is a lazy boundary: an SLA without a `from:` group does not load it.
     from sla_sea.analysis.origins import OriginPropagator  # noqa: PLC0415
-    from sla_sea.analysis.pathdag import PathLimitError, path_dag  # noqa: PLC0415
 
-    assert constraint.source is not None
     label = Label(constraint.span, "constraint declared here") if constraint.span else None
-    try:
-        dag = path_dag(
-            sla,
-            constraint.source,
-            constraint.consumer,
-            inputs=constraint.inputs,
-            max_segments=max_segments,
-            index=index,
-        )
-    except PathLimitError as exc:
-        raise AnalysisLimitError(
-            _limit(
-                constraint,
-                f"more than {exc.limit} simple paths inside one cycle",
-                "list the paths explicitly, limit them with `inputs:`, or break the cycle",
-            )
-        ) from exc
+    dag = _path_dag(sla, constraint, max_segments=max_segments, index=index)
     consumer = sla.model(constraint.consumer)
     window = lcm_of([consumer.period, *(sla.model(m).period for m in dag.models)])
     count = window // consumer.period
@@ -354,6 +337,32 @@ def _check_from(
         violating=sc.violating,
         window=window,
     )
+
+
+def _path_dag(
+    sla: Sla, constraint: CoincidenceConstraint, *, max_segments: int, index: GraphIndex | None
+) -> PathDag:
+    """The group's simple paths factored through their cycles, or ``E304``."""
+    from sla_sea.analysis.pathdag import PathLimitError, path_dag  # noqa: PLC0415 - `from:` only
+
+    assert constraint.source is not None
+    try:
+        return path_dag(
+            sla,
+            constraint.source,
+            constraint.consumer,
+            inputs=constraint.inputs,
+            max_segments=max_segments,
+            index=index,
+        )
+    except PathLimitError as exc:
+        raise AnalysisLimitError(
+            _limit(
+                constraint,
+                f"more than {exc.limit} simple paths inside one cycle",
+                "list the paths explicitly, limit them with `inputs:`, or break the cycle",
+            )
+        ) from exc
 
 
 def _from_violation(
