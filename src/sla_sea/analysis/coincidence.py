@@ -21,10 +21,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
+from typing import TYPE_CHECKING
 
-from sla_sea.analysis.graph import GraphIndex, simple_paths
-from sla_sea.analysis.origins import OriginPropagator
-from sla_sea.analysis.pathdag import PathLimitError, path_dag
 from sla_sea.diagnostics import AnalysisLimitError, Diagnostic, Label
 from sla_sea.model import CoincidenceConstraint, Dataflow, Path, Sea, Sla
 from sla_sea.semantics.chain import (
@@ -40,6 +38,11 @@ from sla_sea.semantics.chain import (
 )
 from sla_sea.semantics.clock import lcm_of
 from sla_sea.semantics.readrule import Placement, placement
+
+if TYPE_CHECKING:
+    from sla_sea.analysis.graph import GraphIndex
+    from sla_sea.analysis.origins import OriginPropagator
+    from sla_sea.analysis.pathdag import PathDag
 
 #: Default cap on the simple segments inside one cycle of a ``from:`` group
 #: (the paths themselves are never enumerated).
@@ -112,6 +115,8 @@ def group_paths(
     """
     if constraint.source is None:
         return constraint.paths
+    from sla_sea.analysis.graph import simple_paths  # noqa: PLC0415 - `from:` groups only
+
     out: list[Path] = []
     for p in simple_paths(sla, constraint.source, constraint.consumer, inputs=constraint.inputs):
         out.append(p)
@@ -279,25 +284,12 @@ def _check_from(
     max_segments: int,
     index: GraphIndex | None,
 ) -> CoincidenceResult:
-    assert constraint.source is not None
+    # The `from:` machinery (graph algorithms, the path DAG, origin propagation)
+    # is a lazy boundary: an SLA without a `from:` group does not load it.
+    from sla_sea.analysis.origins import OriginPropagator  # noqa: PLC0415
+
     label = Label(constraint.span, "constraint declared here") if constraint.span else None
-    try:
-        dag = path_dag(
-            sla,
-            constraint.source,
-            constraint.consumer,
-            inputs=constraint.inputs,
-            max_segments=max_segments,
-            index=index,
-        )
-    except PathLimitError as exc:
-        raise AnalysisLimitError(
-            _limit(
-                constraint,
-                f"more than {exc.limit} simple paths inside one cycle",
-                "list the paths explicitly, limit them with `inputs:`, or break the cycle",
-            )
-        ) from exc
+    dag = _path_dag(sla, constraint, max_segments=max_segments, index=index)
     consumer = sla.model(constraint.consumer)
     window = lcm_of([consumer.period, *(sla.model(m).period for m in dag.models)])
     count = window // consumer.period
@@ -345,6 +337,32 @@ def _check_from(
         violating=sc.violating,
         window=window,
     )
+
+
+def _path_dag(
+    sla: Sla, constraint: CoincidenceConstraint, *, max_segments: int, index: GraphIndex | None
+) -> PathDag:
+    """The group's simple paths factored through their cycles, or ``E304``."""
+    from sla_sea.analysis.pathdag import PathLimitError, path_dag  # noqa: PLC0415 - `from:` only
+
+    assert constraint.source is not None
+    try:
+        return path_dag(
+            sla,
+            constraint.source,
+            constraint.consumer,
+            inputs=constraint.inputs,
+            max_segments=max_segments,
+            index=index,
+        )
+    except PathLimitError as exc:
+        raise AnalysisLimitError(
+            _limit(
+                constraint,
+                f"more than {exc.limit} simple paths inside one cycle",
+                "list the paths explicitly, limit them with `inputs:`, or break the cycle",
+            )
+        ) from exc
 
 
 def _from_violation(
