@@ -11,7 +11,10 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
-from fractions import Fraction
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the checker's start-up loads no `fractions` (a test pins its modules)
+    from fractions import Fraction
 
 #: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
 #: the options loads no importer (a test keeps the two equal).
