@@ -112,15 +112,36 @@ def build(sla, *, scenario=None):
 def test_a_failure_in_user_models_is_said_as_such(
     tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A model's `step` raising is the models' failure (exit 2, named), not sla_sea's (exit 3)."""
+    """A model's `step` raising is the models' failure (exit 2, named), not sla_sea's (exit 3).
+
+    The line names the model, its processor, the instant and the place; the run
+    gives no verdict (``tests/test_faults.py`` has the same on mosaik).
+    """
     models = tmp_path / "broken_models.py"
     models.write_text(FAILING_MODELS, encoding="utf-8")
     argv = ["simulate", *FIG9, "--models", str(models), "--duration", "1"]
     assert main(argv) == 2
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
+    assert out == ""
     assert err == (
-        "error: the models in `broken_models.py` raised ValueError: negative altitude "
-        "(in `step`, line 5)\n"
+        "error: model `A` on processor `lp1` raised ValueError: negative altitude at t = 0.02 s "
+        f"(in `_Step.step`, {models}, line 5)\n"
+        "the run stopped: no verdict, no trace written\n"
+    )
+
+
+def test_a_failure_in_the_models_build_is_said_as_such(
+    tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`build` raising is the models' failure too: exit 2, its place, no instant."""
+    models = tmp_path / "broken_build.py"
+    models.write_text("def build(sla, *, scenario=None):\n    return {}[sla.name]\n", "utf-8")
+    argv = ["simulate", *FIG9, "--models", str(models), "--duration", "1"]
+    assert main(argv) == 2
+    assert capsys.readouterr().err == (
+        "error: the models module raised KeyError: 'fig9' "
+        f"(in `build`, {models}, line 2)\n"
+        "the run stopped: no verdict, no trace written\n"
     )
 
 

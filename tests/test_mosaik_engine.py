@@ -7,7 +7,7 @@ Laws:
 - a value produced at ``t`` on processor A is read on another processor from
   ``t + ts_A`` on, never earlier (formalism 4), in both directions of a cycle;
 - processors already running at loopback addresses (mosaik's ``connect``) give
-  the same answers as processors started by mosaik.
+  the same answers as processors started by the engine.
 
 A mosaik world costs a process per processor and a round trip per step, so the
 default run starts few of them: most hand-worked systems and the random ones

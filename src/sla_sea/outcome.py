@@ -3,8 +3,9 @@
 An :class:`Outcome` is what one (model, mapping) run produced: a report, or
 the input errors that prevented it. The exit-code policy of every command
 lives here too: 0 every constraint holds, 1 a constraint is violated, 2 bad
-input or usage, 3 an internal error. 1 means a violation and nothing else,
-so only :func:`outcome_code` returns it. The command line and the reports
+input or usage, 3 an internal error, 4 a run stopped because a processor
+process died or stopped answering (``sla simulate``). 1 means a violation and
+nothing else, so only :func:`outcome_code` returns it. The command line and the reports
 that state the code (JSON, HTML) both read it here, below both of them.
 """
 
@@ -42,6 +43,9 @@ EXIT_OK = 0
 EXIT_VIOLATED = 1
 EXIT_USAGE = 2
 EXIT_INTERNAL = 3
+#: A distributed run stopped: a processor process died, closed its connection
+#: or did not answer in time. Never a verdict (that would be 0 or 1).
+EXIT_PROCESSOR = 4
 
 
 def outcome_code(outcome: Outcome, *, strict: bool = False) -> int:

@@ -3,23 +3,25 @@
 Prints the scenario's step-response figures (P1 to P4) against their
 requirements, and exits 0 when all hold, 1 otherwise; scenarios without
 requirements print the figures without a verdict. Implementations are imported
-only from the module the user names with ``--models``.
+only from the module the user names with ``--models``. A run that cannot
+finish (a model raised: exit 2; a processor process died or stopped
+answering: exit 4) gives no verdict and leaves no trace file.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-import traceback
 from collections.abc import Mapping
-from pathlib import Path as FsPath
 from types import ModuleType
 from typing import Any
 
 from sla_sea.app import load_inputs
 from sla_sea.cli.options import assignment, host_port, port_ref, positive_number
+from sla_sea.cli.simulate_failures import clear_trace, shown, stopped, user_failure
 from sla_sea.cli.simulate_figures import format_metrics, short_run_warning
 from sla_sea.diagnostics import LoadError
+from sla_sea.engines.faults import DEFAULT_TIMEOUT, ProcessorLostError
 from sla_sea.engines.implementation import ImplementationError, build_implementations, load_module
 from sla_sea.engines.inprocess import TICKS_PER_SECOND, Run, simulate
 from sla_sea.engines.metrics import Scenario
@@ -27,7 +29,7 @@ from sla_sea.fmi.runtime import close_all, find_fmus, seed_initial, with_fmus
 from sla_sea.fmi.structure_fmus import StructureFmus, structure_fmus
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.model import Sea, Sla, Value
-from sla_sea.optional import MissingDependencyError
+from sla_sea.outcome import EXIT_PROCESSOR, EXIT_USAGE
 from sla_sea.render.text import Style
 
 #: How long a run without a scenario lasts (no `--models`, or a module without SCENARIOS).
@@ -41,7 +43,8 @@ def add_parser(sub: Any) -> None:
         description=(
             "Run MODEL's implementations under MAPPING with the SEA step semantics. "
             "Exit codes: 0 the scenario's requirements hold (or it has none), "
-            "1 a requirement fails, 2 bad input, 3 internal error."
+            "1 a requirement fails, 2 bad input or a model raised, 3 internal error, "
+            "4 a processor process died or stopped answering."
         ),
     )
     p.add_argument("model", help="the SLA file (model.yaml)")
@@ -97,6 +100,16 @@ def add_parser(sub: Any) -> None:
         metavar="PROCESSOR=HOST:PORT",
         help="with --engine mosaik: reach an already running processor at this address",
     )
+    p.add_argument(
+        "--step-timeout",
+        type=positive_number,
+        default=None,
+        metavar="SECONDS",
+        help=(
+            "how long a processor may take to answer one request (a step) before "
+            "the run stops as failed, exit 4 (default 30)"
+        ),
+    )
 
 
 def _fail(message: str) -> int:
@@ -123,29 +136,6 @@ def _unknown_name(args: argparse.Namespace, sla: Sla, sea: Sea) -> str | None:
     return None
 
 
-def _user_failure(exc: Exception, module: ModuleType | None, engine: str) -> str | None:
-    """The message for a failure that is the user's, or None for a bug of ``sla_sea``.
-
-    An exception raised inside the models module is the models' failure (exit 2,
-    said as such); so are the mosaik engine's own errors, worded for the user (a
-    processor process that died, an address nobody answers). Anything else is
-    an internal error.
-    """
-    if isinstance(exc, MissingDependencyError):
-        return None  # the CLI's guard says it in one line
-    file = getattr(module, "__file__", None)
-    frames = [f for f in traceback.extract_tb(exc.__traceback__) if f.filename == file]
-    if frames:
-        last = frames[-1]
-        return (
-            f"the models in `{FsPath(last.filename).name}` raised {type(exc).__name__}: {exc} "
-            f"(in `{last.name}`, line {last.lineno})"
-        )
-    if engine == "mosaik" and isinstance(exc, RuntimeError | ValueError | OSError):
-        return str(exc)
-    return None
-
-
 def _simulate_inprocess(
     sla: Sla,
     sea: Sea,
@@ -156,12 +146,13 @@ def _simulate_inprocess(
     duration: int,
     record: list[str],
     start_values: Mapping[str, Mapping[str, Value]],
+    timeout: float,
 ) -> Run:
     python = build_implementations(module, sla, scenario=scenario) if module else {}
     impls = with_fmus(sla, python, fmus, start_values=start_values)
     try:
         sla = seed_initial(sla, impls)
-        return simulate(sla, sea, impls, duration=duration, record=record)
+        return simulate(sla, sea, impls, duration=duration, record=record, timeout=timeout)
     finally:
         # Every exit, Ctrl-C included: FMU instances and their extracted files.
         close_all(impls.values())
@@ -189,6 +180,7 @@ def _simulate_mosaik(
         record=record,
         provenance=False,
         addresses=addresses or None,
+        timeout=args.step_timeout or DEFAULT_TIMEOUT,
         fmus=fmus,
         start_values=found.start_values,
         sla_override=_seeded(sla, fmus, found.start_values),
@@ -301,6 +293,10 @@ def run(args: argparse.Namespace) -> int:
         return _fail(problem)
     number = scenario.number if scenario else args.scenario
     try:
+        removed = args.trace if clear_trace(args.trace) else None
+    except OSError as exc:
+        return _fail(f"`--trace {args.trace}`: cannot replace the older file: {exc.strerror}")
+    try:
         if args.engine == "mosaik":
             result = _simulate_mosaik(
                 args, sla, fmus, found, scenario=number, duration=duration, record=record
@@ -315,14 +311,17 @@ def run(args: argparse.Namespace) -> int:
                 duration=duration,
                 record=record,
                 start_values=found.start_values,
+                timeout=args.step_timeout or DEFAULT_TIMEOUT,
             )
     except ImplementationError as exc:
         return _fail(str(exc))
+    except ProcessorLostError as exc:
+        return stopped(EXIT_PROCESSOR, exc.describe(shown), removed=removed)
     except Exception as exc:
-        message = _user_failure(exc, module, args.engine)
+        message = user_failure(exc, args.engine)
         if message is None:
             raise  # a bug of sla_sea: the CLI's guard makes it exit 3
-        return _fail(message)
+        return stopped(EXIT_USAGE, message, removed=removed)
     seconds = duration / TICKS_PER_SECOND[sla.time_unit]
     return _report(args, sla, sea, result, scenario, seconds=seconds, fmus=(len(fmus), origin))
 

@@ -30,15 +30,14 @@ from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field
 from math import gcd
 
-from sla_sea.engines import lpstep
+from sla_sea.engines import lpstep, watchdog
+from sla_sea.engines.faults import ProcessorLostError, user_place
 from sla_sea.engines.implementation import Implementation
 from sla_sea.engines.lpstep import DEFAULT_INITIAL, LogicalProcessor, Memory, ObservedRead
-from sla_sea.model import Sea, Sla, Value
+from sla_sea.model import TICKS_PER_SECOND, Sea, Sla, Value
 
-#: Ticks per second for each time unit (the trace's ``t`` column is in seconds).
-TICKS_PER_SECOND: dict[str, int] = {"s": 1, "ms": 1_000, "us": 1_000_000, "ns": 1_000_000_000}
-
-# DEFAULT_INITIAL and ObservedRead live in lpstep; they stay importable from here.
+# DEFAULT_INITIAL and ObservedRead live in lpstep, TICKS_PER_SECOND in the model;
+# they stay importable from here.
 __all__ = [
     "DEFAULT_INITIAL",
     "TICKS_PER_SECOND",
@@ -102,6 +101,7 @@ def simulate(
     provenance: bool = False,
     sample_period: int | None = None,
     on_step: Callable[[int], None] | None = None,
+    timeout: float | None = None,
 ) -> Run:
     """Run every model under ``sea`` for ``duration`` ticks (``0 <= t < duration``).
 
@@ -109,6 +109,13 @@ def simulate(
     ticks (default: the gcd of the periods, e.g. R-ROSACE's 5 ms base step); a
     sample holds the value the model last produced at or before that instant.
     With ``provenance``, every read is recorded as an :class:`ObservedRead`.
+    With ``timeout`` (seconds; in the main thread only, see
+    :mod:`.watchdog`), a processor step that has not finished by then stops
+    the run.
+
+    Raises:
+        ModelError: a model raised (the run stops at that instant).
+        ProcessorLostError: a step did not finish within ``timeout``.
     """
     memory: Memory = {}
     read_ports: list[tuple[str, str]] = []
@@ -132,19 +139,48 @@ def simulate(
         run.traces[".".join(key)] = []
     procs = list(zip(sea.processors, lps, strict=True))
     t = 0
-    while t < duration:
-        for proc, lp in procs:
-            if proc.steps_at(t):
-                lpstep.step(lp, t)
-        if t % sample == 0:
-            run.times.append(t)
-            for key in recorded:
-                run.traces[".".join(key)].append(memory[key][0])
-        if on_step is not None:
-            on_step(t)
-        t += base
+    progress = watchdog.Progress()
+    with watchdog.deadline(timeout, progress):
+        try:
+            while t < duration:
+                for proc, lp in procs:
+                    if proc.steps_at(t):
+                        lpstep.step(lp, t)
+                        progress.steps += 1
+                if t % sample == 0:
+                    run.times.append(t)
+                    for key in recorded:
+                        run.traces[".".join(key)].append(memory[key][0])
+                if on_step is not None:
+                    on_step(t)
+                t += base
+        except watchdog.StepTimeout as exc:
+            raise _hung(exc, timeout or 0.0, sla.time_unit) from None
     run.reads = None if flat is None else lpstep.observed(read_ports, flat)
     return run
+
+
+def _hung(exc: watchdog.StepTimeout, timeout: float, unit: str) -> ProcessorLostError:
+    """The step that did not finish: its processor, instant and model, read from the stack."""
+    name, t, model = "?", None, None
+    tb = exc.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        if frame.f_code is lpstep.step.__code__:
+            job = frame.f_locals.get("job")
+            name, t = frame.f_locals["lp"].name, frame.f_locals["t"]
+            model = getattr(job, "name", None)
+        tb = tb.tb_next
+    return ProcessorLostError(
+        name,
+        f"did not answer within {timeout:g} s",
+        time=t,
+        during=True,
+        time_unit=unit,
+        complete_until=t,
+        model=model,
+        place=user_place(exc.__traceback__),
+    )
 
 
 def _connect(sla: Sla, sea: Sea, lps: list[LogicalProcessor]) -> None:

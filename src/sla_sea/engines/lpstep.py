@@ -14,6 +14,10 @@ written here, once:
 3. write each output into shared memory and hand ``(t, value)`` to each of the
    output's sinks: a consumer's channel, a message to another process, a trace.
 
+A model whose code raises stops the step: it raises
+:class:`~sla_sea.engines.faults.ModelError` (the model, its processor, the
+instant and the place in the user's code), which both engines let through.
+
 Every value carries the instant of the producer instance that wrote it, so
 each read is recorded with the instance it actually got (observed provenance).
 This module is part of the independent operational oracle that the property
@@ -27,6 +31,7 @@ from collections.abc import Mapping, MutableSequence
 from dataclasses import dataclass, field
 from math import lcm
 
+from sla_sea.engines.faults import ModelError
 from sla_sea.engines.implementation import Implementation
 from sla_sea.model import Dataflow, Processor, Sea, Sla, Value
 
@@ -104,6 +109,8 @@ class LogicalProcessor:
     memory: Memory
     #: Flat ``[port index, t, source, ...]``, or None when reads are not recorded.
     reads: list[int | None] | None
+    #: The SLA's time unit, to say when a model failed.
+    time_unit: str = "s"
 
 
 def every(sea: Sea, df: Dataflow) -> int:
@@ -154,7 +161,9 @@ def build(
                 )
         sinks: dict[str, list[Sink]] = {p: [] for p in m.output_names}
         jobs.append(Job(name, m.period, m.offset, implementations[name], tuple(inputs), sinks))
-    return LogicalProcessor(proc.name, proc.timestep, jobs, channels, memory, reads)
+    return LogicalProcessor(
+        proc.name, proc.timestep, jobs, channels, memory, reads, time_unit=sla.time_unit
+    )
 
 
 def step(lp: LogicalProcessor, t: int) -> None:
@@ -182,7 +191,14 @@ def step(lp: LogicalProcessor, t: int) -> None:
                 values[inp.port], src = memory[(inp.producer, inp.output)]
             if reads is not None:
                 reads.extend((inp.index, t, src))
-        outputs = job.impl.step(t, values)
+        try:
+            outputs = job.impl.step(t, values)
+        except Exception as exc:
+            # The user's code failed: say which model, where and when; the run
+            # stops here (a later value would be read from a stale producer).
+            raise ModelError.of(
+                exc, model=job.name, processor=lp.name, time=t, time_unit=lp.time_unit
+            ) from exc
         # Every declared output; an undeclared one in ``outputs`` is never read.
         for port, sinks in job.sinks.items():
             v = outputs[port]

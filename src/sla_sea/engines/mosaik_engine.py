@@ -1,10 +1,11 @@
 """Distributed execution on mosaik: one OS process per logical processor.
 
 Every processor of the SEA becomes a mosaik simulator (:mod:`.mosaik_processor`)
-in its own process, started by mosaik or already running at an address and
-reached with mosaik's ``connect``. Every inter-processor dataflow becomes a
-mosaik connection ``time_shifted=ts_producer``; values carry the instant of the
-producer instance, and the receiving processor applies the read rule of
+in its own process, started by the engine (:mod:`.mosaik_guard`, which also
+stops the run at the first failure) or already running at an address. Every
+inter-processor dataflow becomes a mosaik connection
+``time_shifted=ts_producer``; values carry the instant of the producer
+instance, and the receiving processor applies the read rule of
 ``docs/semantics.md`` section 4 itself, in the step it shares with the
 in-process engine (:mod:`.lpstep`). The results equal
 :func:`sla_sea.engines.inprocess.simulate`'s, read for read (``docs/distributed.md``
@@ -19,7 +20,6 @@ absence raises :class:`MosaikMissingError`.
 from __future__ import annotations
 
 import heapq
-import sys
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from math import lcm
@@ -30,21 +30,20 @@ from typing import Any
 
 from sla_sea.engines import lpstep
 from sla_sea.engines.inprocess import (
-    TICKS_PER_SECOND,
     Run,
     default_sample_period,
     sample_times,
 )
 from sla_sea.engines.lpstep import DEFAULT_INITIAL, ObservedRead
-from sla_sea.engines.mosaik_wire import attr_name, decode_value, system_spec
+from sla_sea.engines.mosaik_wire import decode_value, system_spec
+from sla_sea.engines.mosaik_world import PROCESSOR_MODULE, WorldSpec, run_world, slot
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError, require
 
 #: The error for a missing mosaik (the name predates :mod:`sla_sea.optional`).
 MosaikMissingError = MissingDependencyError
 
-#: The module mosaik starts, once per processor.
-PROCESSOR_MODULE = "sla_sea.engines.mosaik_processor"
+__all__ = ["PROCESSOR_MODULE", "MosaikJob", "lp_strides", "run_jobs", "simulate_mosaik"]
 
 
 def require_mosaik() -> ModuleType:
@@ -94,6 +93,7 @@ def simulate_mosaik(
     provenance: bool,
     sample_period: int | None = None,
     addresses: Mapping[str, str] | None = None,
+    timeout: float | None = None,
     faults: Mapping[str, tuple[int, float]] | None = None,
     fmus: Mapping[str, str] | None = None,
     start_values: Mapping[str, Mapping[str, Value]] | None = None,
@@ -103,7 +103,9 @@ def simulate_mosaik(
 
     ``addresses`` maps a processor name to ``host:port`` where a processor process
     already waits (``python -m sla_sea.engines.mosaik_processor HOST:PORT --remote``);
-    the others are started by mosaik. ``faults`` (model -> (tick, bias)) is passed
+    the others are started by the engine. ``timeout`` (seconds) is how long a
+    processor may take to answer one request before the run stops as failed
+    (default 30). ``faults`` (model -> (tick, bias)) is passed
     to the models module's ``build`` in every process. ``fmus`` (model -> FMU
     file) runs those models as FMUs; ``models_spec`` may then be empty when
     every model has one. ``sla_override`` replaces the loaded SLA (same models,
@@ -114,6 +116,9 @@ def simulate_mosaik(
         MosaikMissingError: mosaik is not installed.
         ValueError: an unknown processor in ``addresses`` or an unknown recorded
             output.
+        ModelError: a model raised (the run stops at that instant).
+        ProcessorLostError: a processor process died, closed its connection or
+            did not answer within ``timeout``.
     """
     require_mosaik()
     from sla_sea import loader  # noqa: PLC0415 (keeps this module light to import)
@@ -142,7 +147,7 @@ def simulate_mosaik(
         fmus={m: str(FsPath(f).resolve()) for m, f in (fmus or {}).items()} or None,
         start_values=start_values,
     )
-    return run_jobs([job], addresses=addresses)[0]
+    return run_jobs([job], addresses=addresses, timeout=timeout)[0]
 
 
 def _portable(spec: str) -> str:
@@ -158,6 +163,7 @@ def run_jobs(
     *,
     addresses: Mapping[str, str] | None = None,
     shared: bool | None = None,
+    timeout: float | None = None,
 ) -> list[Run]:
     """Run ``jobs`` in one mosaik world and return one :class:`Run` each.
 
@@ -165,9 +171,16 @@ def run_jobs(
     process, named after the processor. With ``shared``, the systems run side by
     side: process ``k`` hosts processor ``k`` of every system (independent
     entities, no connection between systems), which costs a few processes for
-    hundreds of systems; the differential tests use it.
+    hundreds of systems; the differential tests use it. ``timeout`` (seconds,
+    default :data:`~.faults.DEFAULT_TIMEOUT`) is how long a processor may
+    take to answer one request before it counts as stopped.
+
+    Raises:
+        ModelError: a model's code raised (in a processor process).
+        ProcessorLostError: a processor process died, closed its connection or
+            did not answer within ``timeout``; every process is stopped first.
     """
-    mosaik = require_mosaik()
+    require_mosaik()
     if shared is None:
         shared = len(jobs) > 1
     if not shared and len(jobs) != 1:
@@ -179,10 +192,6 @@ def run_jobs(
     until = max((j.duration for j in jobs), default=0)
     if until <= 0:
         return runs
-
-    def slot(j: int, i: int) -> str:
-        return _slot(jobs, j, i, shared=shared)
-
     strides = [lp_strides(job.sla, job.sea, job.duration) for job in jobs]
     entries = _entries(jobs, strides, shared=shared)
     addresses = dict(addresses or {})
@@ -190,41 +199,17 @@ def run_jobs(
     if unknown:
         msg = "no processor " + ", ".join(f"`{u}`" for u in unknown) + " to connect to"
         raise ValueError(msg)
-    cmd = f"{sys.executable} -m {PROCESSOR_MODULE} %(addr)s"
-    sim_config: dict[str, dict[str, str]] = {
-        name: ({"connect": addresses[name]} if name in addresses else {"cmd": cmd})
-        for name in entries
-    }
-    unit = jobs[0].sla.time_unit
-    world = mosaik.World(
-        sim_config,
-        time_resolution=1 / TICKS_PER_SECOND.get(unit, 1),
-        skip_greetings=True,
-        configure_logging=False,
-        # Pushed delivery: a value sent at t over a connection shifted by d is
-        # handed over at the first step >= t + d, never dropped (see docs).
-        cache=False,
+    spec = WorldSpec(
+        systems=[(job.sla, job.sea) for job in jobs],
+        strides=strides,
+        entries=entries,
+        addresses=addresses,
+        shared=shared,
     )
-    with world:
-        factories = {name: world.start(name, entities=es) for name, es in entries.items()}
-        entity: dict[tuple[int, int], Any] = {}
-        for j, job in enumerate(jobs):
-            for i, _ in enumerate(job.sea.processors):
-                entity[(j, i)] = factories[slot(j, i)].Processor(key=str(j))
-        for j, job in enumerate(jobs):
-            _connect(world, j, job, entity, strides[j])
-        world.run(until=until, print_progress=False)
-        results: dict[tuple[int, int], dict[str, Any]] = {}
-        for (j, i), _ in entity.items():
-            results[(j, i)] = factories[slot(j, i)].results(str(j))
+    results = run_world(spec, until, timeout)
     for j, job in enumerate(jobs):
         _fill_run(job, runs[j], [results[(j, i)] for i in range(len(job.sea.processors))])
     return runs
-
-
-def _slot(jobs: Sequence[MosaikJob], j: int, i: int, *, shared: bool) -> str:
-    """Which simulator hosts processor ``i`` of job ``j``."""
-    return f"slot{i}" if shared else jobs[j].sea.processors[i].name
 
 
 def _entries(
@@ -248,33 +233,10 @@ def _entries(
         else:
             base["spec"] = system_spec(job.sla, job.sea)
         for i, proc in enumerate(job.sea.processors):
-            entries.setdefault(_slot(jobs, j, i, shared=shared), []).append(
+            entries.setdefault(slot(job.sea, i, shared=shared), []).append(
                 {**base, "key": str(j), "processor": proc.name, "stride": strides[j][i]}
             )
     return entries
-
-
-def _connect(
-    world: Any, j: int, job: MosaikJob, entity: Mapping[tuple[int, int], Any], strides: list[int]
-) -> None:
-    """One mosaik connection per inter-processor dataflow of job ``j``."""
-    index = {p.name: i for i, p in enumerate(job.sea.processors)}
-    for df in job.sla.dataflows:
-        a = job.sea.processor_of(df.producer)
-        b = job.sea.processor_of(df.consumer)
-        if a.name == b.name:
-            continue
-        src = attr_name(str(j), df.producer, df.output)
-        world.connect(
-            entity[(j, index[a.name])],
-            entity[(j, index[b.name])],
-            (src, attr_name(str(j), df.consumer, df.input)),
-            # The producer's stride is its lookahead (see lp_strides).
-            time_shifted=strides[index[a.name]],
-            # mosaik needs a first value on a shifted connection;
-            # None leaves the port's initial value in place.
-            initial_data={src: None},
-        )
 
 
 def lp_strides(sla: Sla, sea: Sea, duration: int) -> list[int]:

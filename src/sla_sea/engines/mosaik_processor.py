@@ -1,11 +1,11 @@
 """A mosaik simulator process that runs logical processors (``docs/semantics.md`` sections 3 and 7).
 
-Started by mosaik through ``cmd`` (``python -m sla_sea.engines.mosaik_processor
-HOST:PORT``), or standalone and waiting for mosaik's ``connect``
-(``python -m sla_sea.engines.mosaik_processor HOST:PORT --remote``). What it
-runs arrives in ``init``: one entry per hosted logical processor, each naming
-its SLA/SEA (files, read with :mod:`sla_sea.loader`, or an inline spec), the
-models module, the scenario and the duration. Each hosted processor is one
+Started by the engine (``python -m sla_sea.engines.mosaik_processor
+HOST:PORT``, which connects back to that address), or standalone and waiting
+for mosaik's ``connect`` (``... HOST:PORT --remote``). What it runs arrives in
+``init``: one entry per hosted logical processor, each naming its SLA/SEA
+(files, read with :mod:`sla_sea.loader`, or an inline spec), the models
+module, the scenario and the duration. Each hosted processor is one
 mosaik entity; the simulator steps at the gcd of its processors' timesteps, and
 a processor acts only at multiples of its own timestep (with one processor per
 process, as ``sla simulate --engine mosaik`` starts them, that is its timestep).
@@ -20,10 +20,17 @@ in this process, exactly, whatever mosaik's delivery time; the engine's
 time-shifted connections only guarantee that nothing due at ``t`` is still in
 flight when the consumer steps at ``t`` (``docs/distributed.md``). Like the
 in-process engine, this module imports nothing from :mod:`sla_sea.semantics`.
+
+A model that raises is reported as data (:class:`~.mosaik_wire.ReportedError`: the model,
+the instant, the place in the user's code), since a traceback cannot cross to
+the orchestrator; a failure while building a processor is reported at the
+first request that can carry it (``create``).
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import signal
 import sys
 from collections.abc import Iterable, Mapping
@@ -33,21 +40,36 @@ from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from sla_sea.engines import lpstep
-from sla_sea.engines.implementation import Implementation, build_implementations, load_module
+from sla_sea.engines.faults import ModelError
+from sla_sea.engines.implementation import (
+    Implementation,
+    build_implementations,
+    load_module,
+)
 from sla_sea.engines.lpstep import LogicalProcessor
-from sla_sea.engines.mosaik_wire import attr_name, decode_value, system_from_spec
+from sla_sea.engines.mosaik_wire import (
+    ReportedError,
+    attr_name,
+    decode_value,
+    reported,
+    system_from_spec,
+)
 from sla_sea.fmi.runtime import close_all, with_fmus
 from sla_sea.model import Sea, Sla, Value
 from sla_sea.optional import MissingDependencyError, require
 
 if TYPE_CHECKING:
     import mosaik_api_v3
+    from mosaik_api_v3.connection import EndOfRequests
 else:
     # This module is the program of a processor process: mosaik is its reason to be.
     try:
         mosaik_api_v3 = require(
             "mosaik_api_v3", purpose="a mosaik processor process", extra="mosaik"
         )
+        EndOfRequests = require(
+            "mosaik_api_v3.connection", purpose="a mosaik processor process", extra="mosaik"
+        ).EndOfRequests
     except MissingDependencyError as exc:
         if __name__ != "__main__":
             raise
@@ -56,6 +78,8 @@ else:
         raise SystemExit(2) from None
 
 MODEL = "Processor"
+#: ``prctl`` option: the signal a process gets when its parent dies (Linux).
+_PR_SET_PDEATHSIG = 1
 
 
 @dataclass(slots=True)
@@ -228,6 +252,8 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         self.step_size = 1
         self.starts: list[tuple[int, int]] = []
         self.finalizing = False
+        #: Building a processor failed: said at the first request that can.
+        self.broken: Exception | None = None
 
     def init(
         self,
@@ -237,7 +263,13 @@ class ProcessorSim(mosaik_api_v3.Simulator):
     ) -> Any:
         attrs: list[str] = []
         for entry in sim_params.get("entities") or []:
-            lp = build_lp(entry)
+            try:
+                lp = build_lp(entry)
+            except Exception as exc:
+                # mosaik_api_v3 cannot answer `init` with an error (the process
+                # would die with a traceback): `create` gives it instead.
+                self.broken = reported(exc) or exc
+                break
             self.lps[lp.key] = lp
             self.starts.append((lp.phase, lp.stride))
             attrs.extend(lp.attr_in)
@@ -251,6 +283,8 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         return self.meta
 
     def create(self, num: int, model: str, **model_params: Any) -> Any:
+        if self.broken is not None:
+            raise self.broken
         key = str(model_params.get("key", ""))
         if num != 1 or key not in self.lps:
             msg = f"no hosted processor `{key}` (or more than one requested)"
@@ -258,12 +292,15 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         return [{"eid": key, "type": model}]
 
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
-        for key, lp in self.lps.items():
-            step_lp(lp, time, inputs.get(key, {}))
+        try:
+            for key, lp in self.lps.items():
+                step_lp(lp, time, inputs.get(key, {}))
+        except ModelError as failure:
+            raise ReportedError(failure.to_wire()) from None
         nxt = next_step(time, self.starts, self.step_size)
         if all(nxt >= lp.duration for lp in self.lps.values()):
-            # The last step: free the FMUs now, not at `stop`, which mosaik
-            # follows with a SIGTERM and only a second's grace.
+            # The last step: free the FMUs now (their files too), before
+            # the results are fetched and the process is asked to stop.
             self._close_implementations()
         return nxt
 
@@ -290,18 +327,39 @@ class ProcessorSim(mosaik_api_v3.Simulator):
         return {"reads": lp.lp.reads, "read_ports": lp.read_ports, "history": lp.history}
 
 
+def _die_with_the_engine() -> None:
+    """Linux: be killed when the process that started this one dies.
+
+    The engine waits for every process it starts; this covers the engine
+    itself being killed while a step hangs (a healthy processor leaves anyway,
+    when its connection closes).
+    """
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
 def main() -> None:
     sim = ProcessorSim()
+    remote = "--remote" in sys.argv[1:]
+    if not remote:
+        _die_with_the_engine()
 
     def terminate(signum: int, frame: object) -> None:
-        # mosaik sends SIGTERM right after `stop`: unwind (so the FMUs are
-        # freed), unless the implementations are already being closed.
+        # SIGTERM (the engine stopping a processor that failed, or a user):
+        # unwind, so the FMUs are freed, unless they are already being closed.
         if not sim.finalizing:
             raise SystemExit(128 + signum)
 
     signal.signal(signal.SIGTERM, terminate)
     try:
         mosaik_api_v3.start_simulation(sim, "sla_sea logical processor", configure_logging=False)
+    except EndOfRequests:
+        # The orchestrator closed the connection without `stop`: it stopped
+        # the run (another processor failed) or went away. Nothing to add for
+        # a process it started; one started by hand says why it ends.
+        if remote:
+            sys.stderr.write("the orchestrator closed the connection: processor stopped\n")
     finally:
         # Also on Ctrl-C or a lost orchestrator: mosaik never calls finalize then.
         sim.finalize()
