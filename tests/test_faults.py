@@ -30,6 +30,8 @@ import json
 import os
 import signal
 import statistics
+import subprocess
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -111,6 +113,13 @@ def wait_for(path: FsPath) -> int:
         assert time.monotonic() < deadline, f"{path.name} never appeared"
         time.sleep(0.02)
     return int(path.read_text(encoding="utf-8"))
+
+
+def zombie(pid: int) -> bool:
+    try:
+        return FsPath(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0] == "Z"
+    except OSError:
+        return True
 
 
 def wait_idle(pid: int) -> None:
@@ -398,6 +407,25 @@ class TestShutdown:
         want = simulate(sla, sea, impls, duration=200, record=["C.diff"])
         assert got.traces == want.traces  # type: ignore[attr-defined]
         assert got.times == want.times  # type: ignore[attr-defined]
+
+    @needs_mosaik
+    def test_killing_the_engine_kills_its_processors(self, mapping: str, markers: FsPath) -> None:
+        """The orchestrator SIGKILLed while ``C`` hangs: no processor outlives it (Linux)."""
+        code = (
+            "from sla_sea.engines.mosaik_engine import simulate_mosaik\n"
+            f"simulate_mosaik({str(MODEL)!r}, {mapping!r}, {MODELS!r}, scenario={fm.BLOCKS},"
+            " duration=200, record=[], provenance=False, timeout=600)\n"
+        )
+        engine = subprocess.Popen([sys.executable, "-c", code], cwd=ROOT)
+        try:
+            pids = [wait_for(markers / "C.pid"), wait_for(markers / "B.pid")]
+        finally:
+            engine.kill()
+            engine.wait()
+        deadline = time.monotonic() + 60
+        while any(FsPath(f"/proc/{pid}").exists() and not zombie(pid) for pid in pids):
+            assert time.monotonic() < deadline, "a processor outlived the engine"
+            time.sleep(0.05)
 
     @needs_mosaik
     def test_unreachable_address(self, mapping: str) -> None:

@@ -4,8 +4,8 @@ Prints the scenario's step-response figures (P1 to P4) against their
 requirements, and exits 0 when all hold, 1 otherwise; scenarios without
 requirements print the figures without a verdict. Implementations are imported
 only from the module the user names with ``--models``. A run that cannot
-finish (a model raised: exit 2; a processor process died or stopped
-answering: exit 4) gives no verdict and leaves no trace file.
+finish (a model raised: exit 2; a processor stopped answering or its process
+died: exit 4) gives no verdict and leaves no trace file.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def add_parser(sub: Any) -> None:
             "Run MODEL's implementations under MAPPING with the SEA step semantics. "
             "Exit codes: 0 the scenario's requirements hold (or it has none), "
             "1 a requirement fails, 2 bad input or a model raised, 3 internal error, "
-            "4 a processor process died or stopped answering."
+            "4 a processor stopped answering or its process died."
         ),
     )
     p.add_argument("model", help="the SLA file (model.yaml)")
@@ -107,7 +107,7 @@ def add_parser(sub: Any) -> None:
         metavar="SECONDS",
         help=(
             "how long a processor may take to answer one request (a step) before "
-            "the run stops as failed, exit 4 (default 30)"
+            f"the run stops as failed, exit 4 (default {DEFAULT_TIMEOUT:g})"
         ),
     )
 
