@@ -223,6 +223,23 @@ class TestUserException:
         assert not trace.exists()
 
 
+    def test_trace_to_stdout(
+        self, mapping: str, tmp_path: FsPath, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch,
+    ) -> None:
+        """``--trace -``: nothing on stdout either, and a file named ``-`` is not touched."""
+        monkeypatch.chdir(tmp_path)
+        (tmp_path / "-").write_text("keep", encoding="utf-8")
+        argv = [
+            "simulate", str(MODEL), mapping, "--models", MODELS, "--scenario", str(fm.RAISES),
+            "--duration", "0.2", "--trace", "-",
+        ]  # fmt: skip
+        assert main(argv) == EXIT_USAGE
+        out, err = capsys.readouterr()
+        assert out == ""
+        assert err.endswith("\nthe run stopped: no verdict, no trace written\n")
+        assert (tmp_path / "-").read_text(encoding="utf-8") == "keep"
+
     @pytest.mark.parametrize("engine", ENGINES)
     def test_build_fails(
         self,
