@@ -4,8 +4,8 @@ An :class:`Outcome` is what one (model, mapping) run produced: a report, or
 the input errors that prevented it. The exit-code policy of every command
 lives here too: 0 every constraint holds, 1 a constraint is violated, 2 bad
 input or usage, 3 an internal error, 4 a run stopped because a processor
-process died or stopped answering (``sla simulate``). 1 means a violation and
-nothing else, so only :func:`outcome_code` returns it. The command line and the reports
+stopped answering or its process died (``sla simulate``). 1 means a violation
+and nothing else, so only :func:`outcome_code` returns it. The command line and the reports
 that state the code (JSON, HTML) both read it here, below both of them.
 """
 
@@ -43,8 +43,8 @@ EXIT_OK = 0
 EXIT_VIOLATED = 1
 EXIT_USAGE = 2
 EXIT_INTERNAL = 3
-#: A distributed run stopped: a processor process died, closed its connection
-#: or did not answer in time. Never a verdict (that would be 0 or 1).
+#: A run stopped: a processor did not answer in time or (mosaik) its process
+#: died or closed its connection. Never a verdict (that would be 0 or 1).
 EXIT_PROCESSOR = 4
 
 
