@@ -208,17 +208,19 @@ def _all_text(fig: Any) -> list[Any]:
     return [t for t in out if t.get_text()]
 
 
+@pytest.fixture(scope="module")
+def fig(reverse: sla_sea.Timeline) -> Any:
+    """The default picture of the 10 violations, laid out once for the module."""
+    pytest.importorskip("matplotlib")
+    fig = sla_sea.plot_timeline(reverse)
+    from sla_sea.pictures.plot import figure_bytes
+
+    figure_bytes(fig, "png")  # lays the text out
+    return fig
+
+
 class TestDefaultPicture:
     """The default picture of the 10 violations (the issue's busy picture)."""
-
-    @pytest.fixture(scope="class")
-    def fig(self, reverse: sla_sea.Timeline) -> Any:
-        pytest.importorskip("matplotlib")
-        fig = sla_sea.plot_timeline(reverse)
-        from sla_sea.pictures.plot import figure_bytes
-
-        figure_bytes(fig, "png")  # lays the text out
-        return fig
 
     def test_one_panel_per_violated_constraint(self, fig: Any) -> None:
         assert len(fig.axes) == 10
@@ -281,6 +283,26 @@ class TestDefaultPicture:
         )
 
 
+@pytest.fixture(scope="module")
+def tl() -> sla_sea.Timeline:
+    fast = [f"F{k}" for k in range(30)]
+    models = "".join(f"  {n}: {{period: 1}}\n" for n in fast)
+    sla = sla_sea.load_sla_text(
+        "sla: s\ntime_unit: ms\nmodels:\n  A: {period: 500, outputs: [t]}\n"
+        f"  B: {{period: 500, inputs: [a]}}\n{models}dataflows: [A.t -> B.a]\n"
+        "constraints:\n  - {name: fresh, latency: A -> B, max: 0}\n",
+        "m.yaml",
+    )
+    order = ", ".join(["A", *fast])
+    sea = sla_sea.load_sea_text(
+        f"sea: p\nprocessors:\n  lp1: {{order: [{order}], timestep: 1}}\n"
+        "  lp2: {order: [B], timestep: 500}\n",
+        sla,
+        "p.yaml",
+    )
+    return sla_sea.Timeline(sla, sea, report=sla_sea.check(sla, sea))
+
+
 class TestFallbackOfTheFittedWindow:
     """Thirty models every 1 ms beside A on lp1 (timestep 1); B on lp2 (timestep 500)
     reads A one timestep late: `fresh` (A -> B, max 0) fails at B@500 with A@0. The
@@ -288,25 +310,6 @@ class TestFallbackOfTheFittedWindow:
     or compressed. The default picture then draws only the two traced instances; a
     window the user chose is refused, with the longest readable one: lp1's 31 boxes a
     ms need 31 * 4 px a ms, so 1824 / 124 = 14.7 ms."""
-
-    @pytest.fixture(scope="class")
-    def tl(self) -> sla_sea.Timeline:
-        fast = [f"F{k}" for k in range(30)]
-        models = "".join(f"  {n}: {{period: 1}}\n" for n in fast)
-        sla = sla_sea.load_sla_text(
-            "sla: s\ntime_unit: ms\nmodels:\n  A: {period: 500, outputs: [t]}\n"
-            f"  B: {{period: 500, inputs: [a]}}\n{models}dataflows: [A.t -> B.a]\n"
-            "constraints:\n  - {name: fresh, latency: A -> B, max: 0}\n",
-            "m.yaml",
-        )
-        order = ", ".join(["A", *fast])
-        sea = sla_sea.load_sea_text(
-            f"sea: p\nprocessors:\n  lp1: {{order: [{order}], timestep: 1}}\n"
-            "  lp2: {order: [B], timestep: 500}\n",
-            sla,
-            "p.yaml",
-        )
-        return sla_sea.Timeline(sla, sea, report=sla_sea.check(sla, sea))
 
     def test_default_draws_the_traced_instances_named(self, tl: sla_sea.Timeline) -> None:
         fig = sla_sea.plot_timeline(tl)

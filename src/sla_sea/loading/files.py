@@ -8,7 +8,6 @@ import stat
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from pathlib import Path as FsPath
 from typing import BinaryIO
 
 from sla_sea.diagnostics import LoadError
@@ -60,7 +59,8 @@ def read_file(path: str | os.PathLike[str], limits: LoadLimits) -> tuple[str, st
         return LoadError(report.diagnostics)
 
     try:
-        with FsPath(file).open("rb") as stream:
+        # open(), not pathlib: a check would load pathlib (and urllib) for this one call.
+        with open(file, "rb") as stream:
             data = read_bounded(stream, limits.max_bytes)
     except FileNotFoundError:
         raise fail("E100", f"cannot read `{file}`: no such file", "check the path") from None
