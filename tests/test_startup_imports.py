@@ -40,6 +40,7 @@ CHECK_MODULES = frozenset(
         "sla_sea.cli.check",
         "sla_sea.cli.errors",
         "sla_sea.cli.options",
+        "sla_sea.cli.parser",
         "sla_sea.diagnostics",
         "sla_sea.loader",
         "sla_sea.loading",
@@ -84,12 +85,9 @@ EXPLANATION_MODULES = frozenset({"sla_sea.analysis.explain", "sla_sea.analysis.h
 #: load through `gettext` when a parser is built (the floor only imports argparse).
 #: Not `json`, `difflib` or `traceback`: they load only with the output (`--format
 #: json`), the input error (a misspelt name) or the internal error that needs them.
-STDLIB_EXTRA = frozenset(
-    {"__future__", "gc", "locale", "_locale"}
-    # argparse's HelpFormatter imports shutil (for the terminal's width) as soon as a
-    # parser is built; the floor only imports argparse. Any argparse tool pays this.
-    | {"shutil", "fnmatch", "errno", "zlib", "bz2", "_bz2", "lzma", "_lzma", "_compression"}
-)
+#: Not `shutil` (with `bz2`, `lzma`, `zlib`), which argparse's formatter imports for
+#: the terminal's width: `cli/parser.py` reads the width itself. Not `pathlib`.
+STDLIB_EXTRA = frozenset({"__future__", "gc", "locale", "_locale", "errno"})  # errno: built in
 
 _LIST = "import sys; print('\\n'.join(sorted(sys.modules)), file=sys.stderr)"
 

@@ -8,7 +8,7 @@ inside ``run`` so that ``sla-check`` stays light.
 
 from __future__ import annotations
 
-import argparse
+import gc
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -17,6 +17,7 @@ from typing import NoReturn
 
 from sla_sea import __version__
 from sla_sea.cli.errors import add_debug_option, guarded
+from sla_sea.cli.parser import ArgumentParser
 
 #: Subcommand name -> module under ``sla_sea.cli`` (imported on demand).
 COMMANDS: dict[str, str] = {
@@ -49,13 +50,13 @@ def main(argv: Sequence[str] | None = None, *, check_prog: str | None = None) ->
 
 
 def _main(args_list: list[str], check_prog: str | None) -> int:
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="sla",
         description="Check, allocate, simulate and draw SLA/SEA co-simulation architectures.",
     )
     parser.add_argument("--version", action="version", version=f"sla_sea {__version__}")
     add_debug_option(parser)
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     sub.required = True
     # Build only the parser of the requested command: importing every command
     # module would cost start-up time that `sla check` must not pay, and so would
@@ -82,8 +83,18 @@ def _main(args_list: list[str], check_prog: str | None) -> int:
         args_list = prepare_argv(args_list)
     args = parser.parse_args(args_list)
     module = import_module(COMMANDS[args.command])
+    if not gc.isenabled():
+        _collector_after_startup()
     code: int = module.run(args)
     return code
+
+
+def _collector_after_startup() -> None:
+    # Everything allocated so far (modules, classes, functions, the parser) lives
+    # until the process ends: freeze it out of the collector's sight, then let the
+    # collector run as usual on what the command allocates.
+    gc.freeze()
+    gc.enable()
 
 
 def check_main(argv: Sequence[str] | None = None) -> int:
@@ -93,6 +104,11 @@ def check_main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run_entry(func: Callable[[], int]) -> NoReturn:
+    # Start-up allocates only objects that live as long as the process: the cyclic
+    # collector would scan them again and again while the command's modules are
+    # imported (about 10 ms of a check). It is off until the command runs (see
+    # `_collector_after_startup`); `main()` called as a library leaves it alone.
+    gc.disable()
     try:
         code = func()
         sys.stdout.flush()
