@@ -130,7 +130,8 @@ def summary_line(report: Report, style: Style = PLAIN) -> str:
         what = f"{bad} violated, {n - bad} hold, {refused} not analysed (E304)"
         return f"{style.error('FAIL')}: {name}: {what}"
     if report.ok:
-        return f"{style.ok('ok')}: {name}: {n} constraint{'s' * (n != 1)} hold"
+        verb = "holds" if n == 1 else "hold"
+        return f"{style.ok('ok')}: {name}: {n} constraint{'s' * (n != 1)} {verb}"
     errors = sum(1 for d in report.diagnostics if d.severity.value == "error")
     what = f"{bad} of {n} constraints violated" if bad else f"{errors} analysis error(s)"
     return f"{style.error('FAIL')}: {name}: {what}"
