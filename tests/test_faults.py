@@ -222,9 +222,11 @@ class TestUserException:
         )
         assert not trace.exists()
 
-
     def test_trace_to_stdout(
-        self, mapping: str, tmp_path: FsPath, capsys: pytest.CaptureFixture[str],
+        self,
+        mapping: str,
+        tmp_path: FsPath,
+        capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch,
     ) -> None:
         """``--trace -``: nothing on stdout either, and a file named ``-`` is not touched."""
@@ -363,7 +365,6 @@ class TestSilentProcessor:
             "error: processor `lp_c` did not answer within 2 s during its step at t = 0.05 s"
         )
 
-
     @pytest.mark.timeout(300, method="thread")  # SIGALRM stays free for the deadline
     def test_inprocess_hang_is_told_where_it_hangs(
         self,
@@ -391,6 +392,28 @@ class TestSilentProcessor:
         )
         # The deadline is gone with the run.
         assert signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
+        assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+    @pytest.mark.timeout(120, method="thread")  # SIGALRM stays free for the deadline
+    @pytest.mark.parametrize("timeout", ["0.0001", "1e-05", "1e-09"])
+    def test_inprocess_tiny_timeout_is_told_not_raised(
+        self, mapping: str, timeout: str, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """A timeout far below a step's time ends the run as a timeout: no hang, no traceback.
+
+        (The alarm used to tick at a quarter of the timeout, faster than its own handler
+        ran, and to stay armed while the first timeout was being reported.)
+        """
+        argv = [
+            "simulate", str(MODEL), mapping, "--models", MODELS, "--scenario", str(fm.HANGS),
+            "--duration", "0.2", "--step-timeout", timeout,
+        ]  # fmt: skip
+        assert main(argv) == EXIT_PROCESSOR
+        out, err = capsys.readouterr()
+        assert out == ""
+        assert err.startswith("error: processor `lp_"), err
+        assert f"did not answer within {float(timeout):g} s during its step at t = " in err
+        assert "Traceback" not in err
         assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
 
     def test_inprocess_leaves_a_taken_alarm_alone(self, mapping: str) -> None:
@@ -469,6 +492,7 @@ class TestFaultValues:
 
     def test_the_users_frame_wins_over_a_library_one(self) -> None:
         """``statistics.mean([])`` raises in the standard library: the place is the caller's."""
+
         def users_code() -> float:
             return statistics.mean([])
 
@@ -501,9 +525,13 @@ class TestFaultValues:
             time_unit="ms",
         )
         back = ModelError.from_wire(json.loads(json.dumps(failure.to_wire())))
-        assert back.describe() == failure.describe() == (
-            "model `cables` on processor `lp_cables` raised ValueError: negative altitude "
-            "at t = 5 s (in `Cables.step`, /x/models.py, line 12)"
+        assert (
+            back.describe()
+            == failure.describe()
+            == (
+                "model `cables` on processor `lp_cables` raised ValueError: negative altitude "
+                "at t = 5 s (in `Cables.step`, /x/models.py, line 12)"
+            )
         )
 
     def test_what_a_processor_exception_means(self) -> None:

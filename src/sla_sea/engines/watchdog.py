@@ -20,6 +20,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from types import FrameType
 
+#: The shortest interval between two checks, in seconds.
+MIN_TICK = 0.001
+
 
 class StepTimeout(BaseException):
     """Raised in a step that has not finished within the timeout.
@@ -63,9 +66,15 @@ def deadline(timeout: float | None, progress: Progress) -> Iterator[bool]:
         if progress.steps != seen[0]:
             seen[:] = [progress.steps, now]
         elif now - seen[1] > timeout:
+            # Disarmed first: another alarm in the handling of this one would
+            # escape it as a bare StepTimeout, a traceback for the user.
+            signal.setitimer(signal.ITIMER_REAL, 0)
             raise StepTimeout
 
-    tick = timeout / 4
+    # A tick shorter than the handler itself takes would leave no time for the
+    # steps (a `--step-timeout 1e-5` hung the run): a small timeout is still
+    # honoured, told a millisecond late at most.
+    tick = max(timeout / 4, MIN_TICK)
     signal.signal(signal.SIGALRM, on_alarm)
     signal.siginterrupt(signal.SIGALRM, False)
     signal.setitimer(signal.ITIMER_REAL, tick, tick)
