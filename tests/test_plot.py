@@ -140,6 +140,24 @@ class TestPlotCommand:
         assert (code, out.read_bytes()[:8]) == (0, b"\x89PNG\r\n\x1a\n")
         assert capsys.readouterr().out.startswith(f"wrote {out}")
 
+    @pytest.mark.parametrize("start", [10**20, 2**42])
+    def test_window_past_exact_coordinates(
+        self, start: int, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """A window past 2**42 ticks is refused, exit 2 (it was a ZeroDivisionError, exit 3,
+        or, from 2**53 up, boxes collapsed onto one abscissa)."""
+        out = tmp_path / "x.png"
+        code = cli.main(
+            [
+                "plot", str(FIG9 / "model.yaml"), str(FIG9 / "partition-2.yaml"), "-o", str(out),
+                "--from", str(start), "--to", str(start + 10),
+            ]
+        )  # fmt: skip
+        err = capsys.readouterr().err
+        assert (code, out.exists()) == (2, False)
+        window = f"[{start}, {start + 10})"
+        assert err.startswith(f"error: the window {window} ends past 4398046511104 ms")
+
     def test_unknown_extension(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
         """An output name without .svg or .png is a usage error (exit 2), nothing written."""
         out = tmp_path / "x.pdf"

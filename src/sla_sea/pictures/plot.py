@@ -52,6 +52,9 @@ __all__ = [
 
 #: The most panels of one picture (one per violated constraint).
 MAX_PANELS = 12
+#: The last instant a picture places exactly: its coordinates are doubles, whose
+#: spacing stays below 1/1024 of a tick up to here (past 2**53 boxes collapse).
+MAX_TIME = 2**42
 
 
 class PlotError(ValueError):
@@ -165,6 +168,14 @@ def plot_timeline(
     )
     if win.stop <= win.start:
         msg = f"empty window: --from {win.start} is not before --to {win.stop}"
+        raise PlotError(msg)
+    if win.stop > MAX_TIME:
+        unit = timeline.sla.time_unit
+        msg = (
+            f"the window [{win.start}, {win.stop}) ends past {MAX_TIME} {unit}, the last"
+            " instant a picture places exactly; the schedule repeats every hyperperiod, so"
+            " an earlier window with the same phase shows the same steps"
+        )
         raise PlotError(msg)
     got = planner.plan(win)
     if isinstance(got, str) and start is None and stop is None and not compress:
