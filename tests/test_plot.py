@@ -132,13 +132,15 @@ class TestRrosacePicture:
 
 class TestPlotCommand:
     def test_png_written(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
-        """`sla plot ... -o x.png` writes a PNG file and exits 0."""
+        """`sla plot ... -o x.png` writes a PNG file, says so on stderr, and exits 0."""
         out = tmp_path / "x.png"
         code = cli.main(
             ["plot", str(FIG9 / "model.yaml"), str(FIG9 / "partition-2.yaml"), "-o", str(out)]
         )
         assert (code, out.read_bytes()[:8]) == (0, b"\x89PNG\r\n\x1a\n")
-        assert capsys.readouterr().out.startswith(f"wrote {out}")
+        # The line is for a person: stderr, as every command's summary (stdout stays empty).
+        got = capsys.readouterr()
+        assert (got.out, got.err.startswith(f"wrote {out}")) == ("", True)
 
     @pytest.mark.parametrize("start", [10**20, 2**42])
     def test_window_past_exact_coordinates(

@@ -111,5 +111,5 @@ def run(args: argparse.Namespace) -> int:
     except AtomicWriteError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-    sys.stdout.write(f"wrote {args.output} ({len(data)} bytes)\n")
+    sys.stderr.write(f"wrote {args.output} ({len(data)} bytes)\n")
     return 0
