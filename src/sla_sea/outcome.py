@@ -4,7 +4,8 @@ An :class:`Outcome` is what one (model, mapping) run produced: a report, or
 the input errors that prevented it. The exit-code policy of every command
 lives here too: 0 every constraint holds, 1 a constraint is violated, 2 bad
 input or usage, 3 an internal error, 4 a run stopped because a processor
-stopped answering or its process died (``sla simulate``). 1 means a violation
+stopped answering or its process died (``sla simulate``), 130 interrupted
+(Ctrl-C), 141 the reader of stdout went away. 1 means a violation
 and nothing else, so only :func:`outcome_code` returns it. The command line and the reports
 that state the code (JSON, HTML) both read it here, below both of them.
 """
@@ -46,6 +47,20 @@ EXIT_INTERNAL = 3
 #: A run stopped: a processor did not answer in time or (mosaik) its process
 #: died or closed its connection. Never a verdict (that would be 0 or 1).
 EXIT_PROCESSOR = 4
+#: Ctrl-C (128 + SIGINT, as a shell reports it).
+EXIT_INTERRUPTED = 130
+#: The reader of stdout went away (``sla-check ... | head``): 128 + SIGPIPE, never 1.
+EXIT_BROKEN_PIPE = 141
+#: Every exit code a command can end with (``docs/cli.md`` lists each).
+EXIT_CODES = (
+    EXIT_OK,
+    EXIT_VIOLATED,
+    EXIT_USAGE,
+    EXIT_INTERNAL,
+    EXIT_PROCESSOR,
+    EXIT_INTERRUPTED,
+    EXIT_BROKEN_PIPE,
+)
 
 
 def outcome_code(outcome: Outcome, *, strict: bool = False) -> int:

@@ -18,6 +18,7 @@ from typing import NoReturn
 from sla_sea import __version__
 from sla_sea.cli.errors import add_debug_option, guarded
 from sla_sea.cli.parser import ArgumentParser
+from sla_sea.outcome import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED
 
 #: Subcommand name -> module under ``sla_sea.cli`` (imported on demand).
 COMMANDS: dict[str, str] = {
@@ -117,11 +118,10 @@ def _run_entry(func: Callable[[], int]) -> NoReturn:
         # Point stdout at devnull so the interpreter's final flush stays quiet.
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        # 128 + SIGPIPE, as a shell reports it; never 1, which means "violated".
-        raise SystemExit(141) from None
+        raise SystemExit(EXIT_BROKEN_PIPE) from None
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
-        raise SystemExit(130) from None
+        raise SystemExit(EXIT_INTERRUPTED) from None
     raise SystemExit(code)
 
 
