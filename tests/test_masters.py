@@ -282,6 +282,21 @@ class TestCheck:
             load_sla(tmp_path / "model.yaml")
         assert [d.code for d in exc.value.diagnostics] == ["E103"]
 
+    def test_base_step_alone_names_itself(self, tmp_path: Path) -> None:
+        """``--base-step`` without ``--master`` on a model without ``structure:``: the
+        error names the option given (it named ``--master``, which was not)."""
+        from sla_sea.masters.plan import BaseStep, MasterChoice
+
+        (tmp_path / "model.yaml").write_text("sla: x\ntime_unit: ms\nmodels: {A: {period: 10}}\n")
+        base = BaseStep(Fraction(1, 100), None, "`--base-step 0.01`")
+        with pytest.raises(LoadError) as exc:
+            load_sla(tmp_path / "model.yaml", master=MasterChoice(None, base))
+        (d,) = exc.value.diagnostics
+        assert d.code == "E128"
+        assert d.message.startswith("`--base-step 0.01` is a master's base step for")
+        assert d.help is not None
+        assert d.help.endswith("or drop `--base-step` and give a mapping file")
+
     def test_periods_that_contradict_the_master(self, tmp_path: Path) -> None:
         _ssd(tmp_path, {"p": 70, "c": 20})
         (tmp_path / "model.yaml").write_text(

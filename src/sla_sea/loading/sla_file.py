@@ -151,14 +151,20 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
                     else "import the configuration with `structure:`, or remove the key",
                 )
         if self.master is not None:
+            # Name what was given: `--base-step` alone is refused as well as `--master`.
+            base = self.master.base if self.master.name is None else None
+            option, what = (
+                ("`--master`", "`--master` predicts the master of")
+                if base is None
+                else ("`--base-step`", f"{base.what} is a master's base step for")
+            )
             self.report.error(
                 "E128",
-                "`--master` predicts the master of an imported configuration, and this model"
-                " file has no `structure:` key",
+                f"{what} an imported configuration, and this model file has no `structure:` key",
                 point(root.span),
                 "no configuration imported",
                 help="check a model file that names its configuration (`structure: system.ssp`),"
-                " or drop `--master` and give a mapping file",
+                f" or drop {option} and give a mapping file",
             )
 
     @staticmethod
