@@ -268,6 +268,22 @@ class TestCheck:
         assert cli_main(["check", str(tmp_path / "model.yaml")]) == 2
         assert "error[E128]: no mapping file is given" in capsys.readouterr().out
 
+    def test_summary_without_a_mapping_names_the_model(
+        self, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """No mapping file: the summary names the model file and says nothing was checked
+        (it read `ERROR: the master's SEA: 1 input error in model.yaml`, and for a broken
+        model without `structure:`, `the master's SEA not checked`)."""
+        model = tmp_path / "model.yaml"
+        model.write_text("sla: x\ntime_unit: ms\nmodels: {A: {period: 10}}\n")
+        assert cli_main(["check", str(model), "-q"]) == 2
+        assert capsys.readouterr().out == f"ERROR: {model}: 1 input error; nothing checked\n"
+        model.write_text("sla: x\ntime_unit: ms\nmodels: {A: {period: 0}}\n")
+        assert cli_main(["check", str(model), "-q"]) == 2
+        assert capsys.readouterr().out == (
+            f"ERROR: {model}: 1 input error in the model file; nothing checked\n"
+        )
+
     def test_master_needs_a_structure(self, tmp_path: Path) -> None:
         (tmp_path / "model.yaml").write_text("sla: x\ntime_unit: ms\nmodels: {A: {period: 10}}\n")
         with pytest.raises(LoadError) as exc:

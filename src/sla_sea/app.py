@@ -20,7 +20,7 @@ from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.diagnostics import Diagnostic, InputError, Label, LoadError, Severity
 from sla_sea.loader import LoadLimits, load_sea_text, load_sla_text, read_source
 from sla_sea.model import Sea, Sla
-from sla_sea.outcome import Outcome
+from sla_sea.outcome import MASTER_SEA, Outcome
 
 if TYPE_CHECKING:
     from sla_sea.allocator.config import AllocationOptions
@@ -148,10 +148,6 @@ def run_check(
             continue
         outcomes.append(Outcome(model, m, check(sla, sea, options=options or CheckOptions())))
     return outcomes, sources
-
-
-#: The mapping label of an outcome whose SEA is the master's, until the master is known.
-MASTER_SEA = "the master's SEA"
 
 
 def _master_outcome(model: str, sla: Sla, options: CheckOptions | None) -> Outcome:

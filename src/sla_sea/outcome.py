@@ -40,6 +40,10 @@ class Outcome:
         return self.report.diagnostics if self.report is not None else self.errors
 
 
+#: The mapping label of an outcome without a mapping file: the SEA of the model's
+#: master is checked, or, when none runs it, nothing is.
+MASTER_SEA = "the master's SEA"
+
 EXIT_OK = 0
 EXIT_VIOLATED = 1
 EXIT_USAGE = 2

@@ -8,7 +8,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from sla_sea.analysis.report import Report
 from sla_sea.analysis.verdicts import LatencyResult
 from sla_sea.diagnostics import Diagnostic, Label
-from sla_sea.outcome import Outcome
+from sla_sea.outcome import MASTER_SEA, Outcome
 from sla_sea.render.chains import chain_table
 from sla_sea.render.protocol import DEFAULT, RenderOptions
 
@@ -275,7 +275,14 @@ def summaries(outcomes: Sequence[Outcome], style: Style = PLAIN) -> str:
     for o in outcomes:
         if o.report is None and o.model_failed:
             continue
-        if o.report is None:
+        if o.report is None and o.mapping_file == MASTER_SEA:
+            # No mapping file, and no master runs the model (E128): the model is named.
+            n = len(o.errors)
+            lines.append(
+                f"{style.error('ERROR')}: {o.model_file}: {n} input error{'s' * (n != 1)};"
+                " nothing checked"
+            )
+        elif o.report is None:
             n = len(o.errors)
             files = sorted({d.span.file for d in o.errors if d.span} or {o.mapping_file})
             where = ", ".join(files)
@@ -295,7 +302,9 @@ def _model_failed(unread: Sequence[Outcome], style: Style) -> str:
     where = "the model file" if files in ([], [model]) else ", ".join(files)
     mappings = [o.mapping_file for o in unread]
     skipped = (
-        f"{mappings[0]} not checked"
+        "nothing checked"  # no mapping file: whether a master runs it is not known yet
+        if mappings == [MASTER_SEA]
+        else f"{mappings[0]} not checked"
         if len(mappings) == 1
         else f"{len(mappings)} mappings not checked: {', '.join(mappings)}"
     )
