@@ -246,6 +246,29 @@ class TestCheck:
         codes = [d["code"] for d in report["diagnostics"]]  # type: ignore[index]
         assert "W410" in codes
 
+    def test_w410_names_the_worst_read(self, tmp_path: Path) -> None:
+        """Ecos, p 50 -> c 20 on 10 ms: the example is c@60 reading [50, 100), 40 ms ahead,
+        the dataflow's worst (it was c@20, 30 ms ahead, with "by up to 40 ms" after)."""
+        _, report = self._check(tmp_path, "master: ecos\nbase_step: 10ms\n")
+        (w410,) = [d for d in report["diagnostics"] if d["code"] == "W410"]  # type: ignore[index, union-attr]
+        assert w410["message"].endswith(
+            "the step of `c` at 60 ms reads `p`'s step [50, 100), the state at 100 ms,"
+            " 40 ms ahead (4 of every 5 steps of `c` read ahead)"
+        )
+
+    def test_w410_when_every_step_reads_ahead(self, tmp_path: Path) -> None:
+        """p before c on one processor at 10 ms: every step of c (20 ms) reads p's (50 ms)
+        step of its own instant or later: "every step", not "1 of every 1 steps"."""
+        (tmp_path / "mapping.yaml").write_text(
+            "sea: one\nprocessors: {lp: {order: [p, c], timestep: 10}}\n"
+        )
+        _, report = self._check(tmp_path, "", str(tmp_path / "mapping.yaml"))
+        (w410,) = [d for d in report["diagnostics"] if d["code"] == "W410"]  # type: ignore[index, union-attr]
+        assert w410["message"].endswith(
+            "the step of `c` at 0 ms reads `p`'s step [0, 50), the state at 50 ms,"
+            " 50 ms ahead (every step of `c` reads ahead)"
+        )
+
     def test_a_mapping_file_is_checked_at_the_masters_periods(self, tmp_path: Path) -> None:
         """With a mapping, the master gives the periods; the mapping the execution."""
         (tmp_path / "mapping.yaml").write_text("sea: one\nprocessors: {lp: [p, c]}\n")

@@ -36,12 +36,17 @@ def future_warnings(sla: Sla, sea: Sea) -> list[Diagnostic]:
         where = ""
         if seen is not None and seen[0]:
             reads, count = seen
-            first = reads[0]
+            # The example is the worst read, so that its amount is the dataflow's.
+            worst = max(reads, key=lambda r: r.ahead)
+            how_many = (
+                f"every step of `{df.consumer}` reads ahead"
+                if len(reads) == count
+                else f"{len(reads)} of every {count} steps of `{df.consumer}` read ahead"
+            )
             where = (
-                f": the step of `{df.consumer}` at {first.time} {unit} reads `{df.producer}`'s"
-                f" step [{first.read}, {first.read + period}), the state at"
-                f" {first.read + period} {unit}, {first.ahead} {unit} ahead ({len(reads)} of"
-                f" every {count} steps of `{df.consumer}` read ahead, by up to {-lowest} {unit})"
+                f": the step of `{df.consumer}` at {worst.time} {unit} reads `{df.producer}`'s"
+                f" step [{worst.read}, {worst.read + period}), the state at"
+                f" {worst.read + period} {unit}, {worst.ahead} {unit} ahead ({how_many})"
             )
         else:
             where = f": up to {-lowest} {unit} ahead"
