@@ -53,6 +53,17 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     ([*CHECK, "--chains", "A ->"], "--chains"),
     ([*CHECK, "--chains", "A"], "--chains"),
     ([*CHECK, "--format", "html", "-o", "/nonexistent-dir/r.html"], "/nonexistent-dir/r.html"),
+    ([*CHECK, "--master", "foo"], "--master"),
+    ([*CHECK, "--master", "Ecos"], "--master"),
+    ([*CHECK, "--master", "ecos"], "`--master` predicts the master"),  # no `structure:`
+    ([*CHECK, "--base-step", "0.01"], "`--base-step 0.01` is a master's base step"),
+    ([*CHECK, "--base-step", "0"], "--base-step"),
+    ([*CHECK, "--base-step", "-0.01"], "--base-step"),
+    ([*CHECK, "--base-step", "1e999"], "--base-step"),
+    ([*CHECK, "--base-step", "1e-12"], "--base-step: expected a time from 1 ns to 1e6 s"),
+    ([*CHECK, "--base-step", "10xs"], "--base-step"),
+    ([*CHECK, "--base-step", "nan"], "--base-step"),
+    ([*CHECK, "--max-elements", "-1"], "--max-elements"),
     # sla allocate
     ([*ALLOC[:2], "--processors", "0"], "--processors"),
     ([*ALLOC[:2], "--processors", "-1"], "--processors"),
@@ -94,6 +105,10 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     ([*SIM, "--engine", "mosaik", "--address", "lp9=localhost:5000"], "--address"),
     (["simulate", RR, RR_MAP, "--models", "no-such-models.py"], "no-such-models.py"),
     (["simulate", RR, RR_MAP], "--models"),
+    ([*SIM, "--step-timeout", "0"], "--step-timeout"),
+    ([*SIM, "--step-timeout", "-3"], "--step-timeout"),
+    ([*SIM, "--step-timeout", "inf"], "--step-timeout"),
+    ([*SIM, "--step-timeout", "soon"], "--step-timeout"),
     # sla plot
     ([*PLOT, "--from", "-1"], "--from"),
     ([*PLOT, "--from", "start"], "--from"),
@@ -104,12 +119,18 @@ BAD_VALUES: list[tuple[list[str], str]] = [
     ([*PLOT, "--path", "A -> Z"], "--path"),
     (["plot", FIG9, FIG9_P2, "-o", "timeline.txt"], "timeline.txt"),
     (["plot", FIG9, FIG9_P2], "--output"),
+    ([*PLOT, "--from", str(10**20), "--to", str(10**20 + 10)], "the window"),
     # sla import
     # without -o the model file goes to stdout (a result, not a usage error)
     (["import", OSP, "--mapping-out", "/nonexistent-dir/m.yaml"], "/nonexistent-dir/m.yaml"),
     (["import", OSP, "-o", "/nonexistent-dir/model.yaml"], "/nonexistent-dir/model.yaml"),
     (["import", "no-such-config.xml", "-o", "x.yaml"], "no-such-config.xml"),
     (["import", FIG9, "-o", "x.yaml"], "model.yaml"),
+    (["import", OSP, "-o", "x.yaml", "--master", "foo"], "--master"),
+    (["import", OSP, "-o", "x.yaml", "--master", "ecos"], "E128"),  # Ecos reads no OSP-IS
+    (["import", OSP, "-o", "x.yaml", "--base-step", "0"], "--base-step"),
+    (["import", OSP, "-o", "x.yaml", "--step-size", "10 parsecs"], "--step-size"),
+    (["import", OSP, "-o", "x.yaml", "--max-elements", "-1"], "--max-elements"),
     # sla itself
     (["frobnicate"], "frobnicate"),
     ([], "COMMAND"),
@@ -137,6 +158,23 @@ def test_bad_option_value(
     assert expected in text
     assert "Traceback" not in text
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [[*CHECK, "--base-step"], [*CHECK, "--max-instances"], [*SIM, "--duration"], [*PLOT, "--to"]],
+    ids=lambda v: v[-1],
+)
+def test_a_huge_value_is_not_echoed_whole(
+    argv: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A 5,000-digit value: the message quotes its start and its length (it printed all
+    5,000 digits back), for every option type."""
+    huge = "1" + "0" * 4999 + "x"
+    code, text = _run([*argv, huge], capsys)
+    assert code == 2
+    assert f"got '{huge[:20]}'... (5,001 characters)" in text
+    assert huge[:100] not in text
 
 
 def test_max_bytes_prints_a_sane_size(capsys: pytest.CaptureFixture[str]) -> None:

@@ -250,5 +250,5 @@ class TestOutputs:
         with deadline(10):
             argv = ["import", str(config), "-o", str(tmp_path / "m.yaml"), f"{option}={value}"]
             assert main([*argv, "--master", "fmpy"]) == 2
-        assert f"argument {option}: expected a positive time" in capsys.readouterr().err
+        assert f"argument {option}: expected a time from 1 ns to 1e6 s" in capsys.readouterr().err
         assert not (tmp_path / "m.yaml").exists()

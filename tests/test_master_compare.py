@@ -273,7 +273,8 @@ class TestHandWorked:
                 ]
             )
         assert "0.07 / 0.01 = 7.000000000000001" in err.getvalue()
-        assert "at 60 ms reads `p`'s step [50, 100), the state at 100 ms, 40 ms ahead" in err.getvalue()
+        worst = "at 60 ms reads `p`'s step [50, 100), the state at 100 ms, 40 ms ahead"
+        assert worst in err.getvalue()
         seen = run_ecos(ssp, system, 10, 240, tmp_path / "tmp")
         assert sorted(t for (comp, _, t) in seen if comp == "q") == [0, 80, 160]
         assert {t: v for (comp, _, t), v in seen.items() if comp == "c" and t <= 120} == {

@@ -213,7 +213,7 @@ class TestImport:
 
     def test_bad_base_step_is_a_usage_error(self, tmp_path: Path) -> None:
         code, _, err = _import(str(_ssd(tmp_path, {"p": 50})), "-o", "x", "--base-step", "ten")
-        assert code == 2 and "--base-step: expected a positive time" in err
+        assert code == 2 and "--base-step: expected a time from 1 ns to 1e6 s" in err
 
 
 class TestCheck:

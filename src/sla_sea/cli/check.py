@@ -13,7 +13,7 @@ from sla_sea.analysis.checker import CheckOptions
 from sla_sea.analysis.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.app import run_check
 from sla_sea.cli.chains import add_option as chains_option
-from sla_sea.cli.options import MASTER_CHOICES, base_step
+from sla_sea.cli.options import MASTER_CHOICES, base_step, whole
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.loader import LoadLimits
 from sla_sea.outcome import EXIT_USAGE, Outcome, outcome_code
@@ -29,17 +29,8 @@ if TYPE_CHECKING:
 FORMATS = ("auto", *RENDERERS)
 
 
-def limit(text: str) -> int:
-    """An argparse type for a limit: a whole number >= 0 (0 refuses every such analysis)."""
-    try:
-        value = int(text)
-    except ValueError:
-        msg = f"expected a whole number, got {text!r}"
-        raise argparse.ArgumentTypeError(msg) from None
-    if value < 0:
-        msg = f"expected a number >= 0, got {value}"
-        raise argparse.ArgumentTypeError(msg)
-    return value
+#: An argparse type for a limit: a whole number >= 0 (0 refuses every such analysis).
+limit = whole(0)
 
 
 def add_parser(sub: Any, *, prog: str | None = None) -> None:

@@ -21,8 +21,19 @@ if TYPE_CHECKING:  # the checker's start-up loads no `fractions` (a test pins it
 MASTER_CHOICES = ("libcosim", "ecos", "fmpy")
 
 
+#: The longest option value quoted whole in a message; a longer one is cut.
+SHOWN = 40
+
+
+def shown(text: str) -> str:
+    """``text`` quoted, cut when long: a 5,000-digit value is not echoed back whole."""
+    if len(text) <= SHOWN:
+        return repr(text)
+    return f"{text[: SHOWN // 2]!r}... ({len(text):,} characters)"
+
+
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:
-    return argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+    return argparse.ArgumentTypeError(f"expected {expected}, got {shown(text)}")
 
 
 def whole(minimum: int) -> Callable[[str], int]:
@@ -66,7 +77,7 @@ def assignment(what: str, value: Callable[[str], object] | None = None) -> Calla
             try:
                 value(rest.strip())
             except (argparse.ArgumentTypeError, ValueError) as exc:
-                raise argparse.ArgumentTypeError(f"in {text!r}: {exc}") from None
+                raise argparse.ArgumentTypeError(f"in {shown(text)}: {exc}") from None
         return text
 
     return parse

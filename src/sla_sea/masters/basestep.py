@@ -24,9 +24,8 @@ SUFFIXES: dict[str, Fraction] = {
     "ns": Fraction(1, 1_000_000_000),
 }
 _FORM = re.compile(r"\s*([0-9.eE+-]+)\s*([a-zµμ]*)\s*\Z")
-#: Base steps are refused outside [1 ns, 1e6 s].
-
-EXPECTED = "a positive time in seconds (0.01, 1e-2) or with a unit (10ms, 500us)"
+#: Base steps are refused outside [1 ns, 1e6 s]; the message says so (`1e-12` is positive).
+EXPECTED = "a time from 1 ns to 1e6 s, in seconds (0.01, 1e-2) or with a unit (10ms, 500us)"
 
 
 def parse_base_step(text: str) -> Fraction | None:
