@@ -8,6 +8,7 @@ its bundle (the same files); ``.ci/wheel`` runs it from an installed wheel.
 from __future__ import annotations
 
 import filecmp
+import re
 from pathlib import Path
 
 import pytest
@@ -94,6 +95,14 @@ def test_an_unknown_name(bundled: Path, capsys: pytest.CaptureFixture[str]) -> N
     assert "`all`)" in err
 
 
+def test_an_unknown_name_without_a_near_one(
+    bundled: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """No near name: no stray `;` before the list (it read "no example `zzz`; (one of")."""
+    assert main(["example", "zzz"]) == 2
+    assert capsys.readouterr().err.startswith("error: no example `zzz` (one of `rrosace`, ")
+
+
 def test_an_unwritable_folder(
     bundled: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -126,3 +135,11 @@ def test_what_pip_adds_is_not_written(
     assert main(["example", "fig9", str(tmp_path / "out")]) == 0
     assert [p.name for p in (tmp_path / "out").rglob("*")] == ["model.yaml"]
     assert capsys.readouterr().err.startswith("wrote 1 file of `fig9`")
+
+
+def test_docs_name_every_example() -> None:
+    """docs/cli.md's `NAME` row lists every bundled example (it had no `masters`)."""
+    text = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+    row = next(line for line in text.splitlines() if line.startswith("| `NAME` |"))
+    names = re.findall(r"`([\w-]+)`", row.split("|")[2])
+    assert sorted(names) == sorted([*example.EXAMPLES, "all"])

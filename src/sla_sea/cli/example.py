@@ -92,9 +92,8 @@ def run(args: argparse.Namespace) -> int:
     if args.name != ALL and args.name not in EXAMPLES:
         hint = did_you_mean(args.name, [*EXAMPLES, ALL])
         known = ", ".join(f"`{n}`" for n in [*EXAMPLES, ALL])
-        sys.stderr.write(
-            f"error: no example `{args.name}`; {hint + ' ' if hint else ''}(one of {known})\n"
-        )
+        hint = f"; {hint} " if hint else " "
+        sys.stderr.write(f"error: no example `{args.name}`{hint}(one of {known})\n")
         return 2
     if args.name == ALL:
         base = FsPath(args.dir or "examples")
