@@ -20,8 +20,8 @@ inputs:
     description: The model file (model.yaml)
     required: true
   mappings:
-    description: The mapping files, separated by spaces or newlines; each word is a shell glob (mappings/*.yaml)
-    required: true
+    description: The mapping files, separated by spaces or newlines; each word is a shell glob (mappings/*.yaml); empty for a model with `structure:`, whose master's SEA is then checked
+    default: ""
   format:
     description: "The format of the gate's output in the log: github (annotations on the changed lines), text, json, junit, sarif"
     default: github

@@ -115,6 +115,19 @@ def test_holding_constraints_pass(workspace: Path, shim: dict[str, str]) -> None
     assert _upload(result)["name"] == "gate"
 
 
+def test_a_structure_model_needs_no_mapping(workspace: Path, shim: dict[str, str]) -> None:
+    """`examples/masters` has no mapping file: its master's SEA is the gate (the input was
+    required, so the action could not run what `sla-check model.yaml --master ecos` does)."""
+    shutil.copytree(ROOT / "examples" / "masters", workspace / "examples" / "masters")
+    model = "examples/masters/model.yaml"
+    result = _run(workspace, shim, model=model, format="text", args="--master ecos")
+    assert result.code == 0, result.log
+    assert "ok: loop on ecos: 1 constraint holds" in result.log
+    assert (workspace / "sla-check.html").is_file()
+    result = _run(workspace, shim, model=model, format="text")  # libcosim, the default
+    assert (result.code, result.outputs["exit-code"]) == (1, "1"), result.log
+
+
 def test_a_report_that_cannot_be_written_fails_the_job(
     workspace: Path, shim: dict[str, str]
 ) -> None:
