@@ -16,6 +16,7 @@ and always runs first, so it is not a node (no module imports from it but
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -249,3 +250,51 @@ def test_allow_list_is_not_stale() -> None:
         )
     ]
     assert not stale, f"no longer over the limit, drop from {ALLOW_LIST.name}: {stale}"
+
+
+def _architecture_rows() -> list[tuple[str, str]]:
+    """(first cell, whole row) of every table row of docs/architecture.md."""
+    text = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
+    return [(row.split("|")[1], row) for row in rows]
+
+
+def test_every_module_has_a_row_in_the_architecture_page() -> None:
+    """Each module under src/sla_sea is named in a row of docs/architecture.md: by its
+    path, by a glob (`render/html*.py`), or in a row of its package that lists it
+    (`allocator/` had eight modules, `importers/ospgroups.py` one, that no row named)."""
+    import fnmatch
+
+    rows = _architecture_rows()
+    missing = []
+    for f in sorted(PACKAGE.rglob("*.py")):
+        rel = f.relative_to(PACKAGE).as_posix()
+        if f.name == "__init__.py" and f.parent != PACKAGE:
+            continue  # a package is its folder's rows
+        pkg, name = (f"{f.parent.name}/", f.stem) if f.parent != PACKAGE else ("", f.stem)
+        found = False
+        for first, row in rows:
+            tokens = re.findall(r"`([^`]+)`", first)
+            if any(t == rel or fnmatch.fnmatch(rel, t) for t in tokens):
+                found = True
+            elif pkg and any(t.startswith(pkg) for t in tokens):
+                found = found or f"`{name}.py`" in row or f"`{name}`" in row
+            elif not pkg:
+                found = found or f"`{name}.py`" in first or f"{name}.py`" in first
+        if not found:
+            missing.append(rel)
+    assert missing == []
+
+
+def test_where_to_change_names_files_that_exist() -> None:
+    """Every file the "Where do I change X?" table names exists (placeholders aside)."""
+    text = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    table = text.split("## Where do I change X?", 1)[1].split("\n## ", 1)[0]
+    named = set(re.findall(r"`([\w/]+\.(?:py|md))`", table))
+    absent = [
+        n
+        for n in sorted(named)
+        if not any((base / n).exists() for base in (PACKAGE, ROOT))
+        and not list(PACKAGE.rglob(n))
+    ]
+    assert absent == []
