@@ -268,6 +268,26 @@ class TestCheck:
             "the step of `c` at 0 ms reads `p`'s step [0, 50), the state at 50 ms,"
             " 50 ms ahead (every step of `c` reads ahead)"
         )
+        (flow,) = report["dataflows"]  # type: ignore[index]
+        assert flow["value_age"] == {"min": -50, "max": -10}  # docs/semantics.md's example
+
+    def test_a_slow_producer_read_one_timestep_late_can_read_ahead(self, tmp_path: Path) -> None:
+        """docs/semantics.md: a 20 ms producer after a 10 ms consumer on one 10 ms processor
+        is read 10..20 ms late, value ages -10..0: ahead at every other consumer step."""
+        _ssd(tmp_path, {"p": 20, "c": 10}, base=10)
+        (tmp_path / "model.yaml").write_text(self.MODEL.format(keys=""))
+        (tmp_path / "mapping.yaml").write_text(
+            "sea: one\nprocessors: {lp: {order: [c, p], timestep: 10}}\n"
+        )
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+            files = [str(tmp_path / "model.yaml"), str(tmp_path / "mapping.yaml")]
+            cli_main(["check", *files, "-f", "json"])
+        report = json.loads(out.getvalue())
+        (flow,) = report["dataflows"]
+        assert (flow["min"], flow["max"], flow["value_age"]) == (10, 20, {"min": -10, "max": 0})
+        (w410,) = [d for d in report["diagnostics"] if d["code"] == "W410"]
+        assert "(1 of every 2 steps of `c` read ahead)" in w410["message"]
 
     def test_a_mapping_file_is_checked_at_the_masters_periods(self, tmp_path: Path) -> None:
         """With a mapping, the master gives the periods; the mapping the execution."""
