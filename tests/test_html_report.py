@@ -128,6 +128,21 @@ class TestFig9Page:
         c0 = next(t for t in titles if t.startswith("C@0"))
         assert "b \u2190 initial value" in c0
 
+    def test_quoted_names_are_code_not_backticks(
+        self, capsys: pytest.CaptureFixture[str], tmp_path: Path
+    ) -> None:
+        """The message, notes and help quote names as code: a browser showed the text
+        report's backticks as they are (`C`, `lp2`)."""
+        _, text = page(capsys, tmp_path, FIG9, P2)
+        head = re.search(r'<h3><span class="code">E303</span> <span class="msg">(.*?)</span>', text)
+        assert head is not None
+        assert head.group(1).startswith("coincidence <code>c-coincident</code> at <code>C</code>")
+        notes = re.search(r'<ul class="notes">(.*?)</ul>', text)
+        assert notes is not None and "`" not in notes.group(1)
+        assert "<code>C@10</code>" in notes.group(1)
+        help_ = re.search(r'<div class="help"><b>help:</b> (.*?)</div>', text)
+        assert help_ is not None and "`" not in help_.group(1) and "<code>" in help_.group(1)
+
     def test_one_script_and_a_policy_that_forbids_the_network(
         self, capsys: pytest.CaptureFixture[str], tmp_path: Path
     ) -> None:
@@ -492,7 +507,8 @@ class TestInputErrors:
         code, text = page(capsys, tmp_path, FIG9, "examples/fig9/partition-1.yaml", str(bad), P2)
         assert code == 2
         assert "1 of 3 mappings fails" in text and "1 of 3 mappings not checked (exit 2)" in text
-        assert "unknown model `Q` on processor `lp1`" in text and "lp1: [A, <mark>Q</mark>]" in text
+        assert "unknown model <code>Q</code> on processor <code>lp1</code>" in text
+        assert "lp1: [A, <mark>Q</mark>]" in text
         matrix = text[text.index('<table class="matrix') :]
         assert matrix.index("fig9-partition-1") < matrix.index("fig9-partition-2")
         assert "bad.yaml" not in matrix[: matrix.index("</table>")]

@@ -26,7 +26,7 @@ from sla_sea.outcome import Outcome, outcome_code
 from sla_sea.pictures.highlights import VIOLATION, order_note, violation_highlight
 from sla_sea.pictures.timeline import Timeline
 from sla_sea.render.html_assets import CSS, JS, script_hash
-from sla_sea.render.html_diag import diagnostic_html
+from sla_sea.render.html_diag import diagnostic_html, prose
 from sla_sea.render.html_sections import (
     Entry,
     card,
@@ -117,9 +117,9 @@ def _violation(
     d = en.d
     g = _diag_for(c, d["diagnostics"])
     head = (
-        f'<span class="code">{esc(g["code"])}</span> <span class="msg">{esc(g["message"])}</span>'
+        f'<span class="code">{esc(g["code"])}</span> <span class="msg">{prose(g["message"])}</span>'
         if g
-        else f'<span class="msg">{esc(c["kind"])} `{esc(c["name"])}` is violated</span>'
+        else f'<span class="msg">{esc(c["kind"])} <code>{esc(c["name"])}</code> is violated</span>'
     )
     counts = (
         f"; {esc(c['violations'])} of {esc(c['instances'])} instances per hyperperiod violate it"

@@ -18,6 +18,16 @@ CONTEXT_LINES = 6
 #: Characters quoted of one line (around the pointed text).
 MAX_WIDTH = 140
 _TOKEN = re.compile(r"[^\s,\[\]{}:#]+")
+_QUOTED = re.compile(r"`([^`]+)`")
+
+
+def prose(text: object) -> str:
+    """A message, note or help as HTML: escaped, its `quoted` names set as code.
+
+    The text report quotes names with backticks, which a browser would show as
+    they are (`fcc1_com`); here they are what they mean.
+    """
+    return _QUOTED.sub(r"<code>\1</code>", escape(str(text)))
 
 
 def _lead(line: str) -> int:
@@ -107,7 +117,7 @@ def diagnostic_html(d: Mapping[str, Any], sources: Mapping[str, str], *, title: 
         parts.append(
             f'<p><span class="code">{escape(str(d.get("severity", "error")))}'
             f"[{escape(str(d.get('code', '')))}]</span> "
-            f'<span class="msg">{escape(str(d.get("message", "")))}</span></p>'
+            f'<span class="msg">{prose(d.get("message", ""))}</span></p>'
         )
     parts.append(_where(d.get("file"), d.get("line"), d.get("column")))
     parts.append(
@@ -134,8 +144,8 @@ def diagnostic_html(d: Mapping[str, Any], sources: Mapping[str, str], *, title: 
     notes = d.get("notes", ())
     if notes:
         parts.append(
-            '<ul class="notes">' + "".join(f"<li>{escape(str(n))}</li>" for n in notes) + "</ul>"
+            '<ul class="notes">' + "".join(f"<li>{prose(n)}</li>" for n in notes) + "</ul>"
         )
     if d.get("help"):
-        parts.append(f'<div class="help"><b>help:</b> {escape(str(d["help"]))}</div>')
+        parts.append(f'<div class="help"><b>help:</b> {prose(d["help"])}</div>')
     return "".join(parts)
