@@ -160,6 +160,24 @@ class TestPlotCommand:
         window = f"[{start}, {start + 10})"
         assert err.startswith(f"error: the window {window} ends past 4398046511104 ms")
 
+    def test_without_a_mapping_the_masters_sea(
+        self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]
+    ) -> None:
+        """A `structure:` model is drawn under its master's SEA, as `sla-check` checks it
+        (the mapping was required: `sla-check model.yaml --master ecos` had no picture)."""
+        out = tmp_path / "x.svg"
+        model = str(ROOT / "examples" / "masters" / "model.yaml")
+        assert cli.main(["plot", model, "--master", "ecos", "-o", str(out)]) == 0
+        assert "loop on ecos: the constraint holds" in out.read_text(encoding="utf-8")
+        assert cli.main(["plot", model, "-o", str(out)]) == 0  # libcosim, the default
+        assert "loop on libcosim: 1 of 1 constraints violated" in out.read_text(encoding="utf-8")
+        capsys.readouterr()
+        # No structure, no mapping: nothing to draw, exit 2, E128.
+        out.unlink()
+        assert cli.main(["plot", str(FIG9 / "model.yaml"), "-o", str(out)]) == 2
+        assert "error[E128]: no mapping file is given" in capsys.readouterr().err
+        assert not out.exists()
+
     def test_unknown_extension(self, tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
         """An output name without .svg or .png is a usage error (exit 2), nothing written."""
         out = tmp_path / "x.pdf"

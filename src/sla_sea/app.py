@@ -49,9 +49,16 @@ def _reader(sources: dict[str, str], limits: LoadLimits) -> Callable[[str], tupl
 
 
 def load_inputs(
-    model: str, mappings: Sequence[str] = (), *, limits: LoadLimits | None = None
+    model: str,
+    mappings: Sequence[str] = (),
+    *,
+    limits: LoadLimits | None = None,
+    master: MasterChoice | None = None,
 ) -> Inputs:
     """Read and load ``model`` and each of ``mappings`` (checked against it).
+
+    ``master`` (``--master``) overrides the model file's master. Without
+    mappings, :func:`master_sea` gives the SEA of that master.
 
     Raises:
         InputError: every problem of the model, or of every mapping, at once.
@@ -61,7 +68,7 @@ def load_inputs(
     read = _reader(sources, limits)
     try:
         file, text = read(model)
-        sla = load_sla_text(text, file, limits=limits)
+        sla = load_sla_text(text, file, limits=limits, master=master)
     except LoadError as exc:
         raise InputError(exc.diagnostics, sources) from None
     seas: list[Sea] = []
@@ -150,18 +157,32 @@ def run_check(
     return outcomes, sources
 
 
+def _no_master(sla: Sla) -> Diagnostic:
+    return Diagnostic(
+        "E128",
+        f"no mapping file is given, and no master runs the model of `{sla.file}`",
+        Severity.ERROR,
+        Label(sla.span, "no mapping, no master") if sla.span else None,
+        help="give a mapping file, or name the master that runs the configuration"
+        " (`--master ecos`, or `master:` beside `structure:`)",
+    )
+
+
+def master_sea(inputs: Inputs) -> Sea:
+    """The SEA that the master of ``inputs.sla`` executes (a command given no mapping).
+
+    Raises:
+        InputError: no master runs the model (E128).
+    """
+    if inputs.sla.execution is None:
+        raise InputError([_no_master(inputs.sla)], inputs.sources)
+    return inputs.sla.execution.sea
+
+
 def _master_outcome(model: str, sla: Sla, options: CheckOptions | None) -> Outcome:
     """The check of the SEA that ``sla``'s master executes, or why there is none."""
     execution = sla.execution
     if execution is None:
-        problem = Diagnostic(
-            "E128",
-            f"no mapping file is given, and no master runs the model of `{sla.file}`",
-            Severity.ERROR,
-            Label(sla.span, "no mapping, no master") if sla.span else None,
-            help="give a mapping file, or name the master that runs the configuration"
-            " (`--master ecos`, or `master:` beside `structure:`)",
-        )
-        return Outcome(model, MASTER_SEA, None, (problem,))
+        return Outcome(model, MASTER_SEA, None, (_no_master(sla),))
     report = check(sla, execution.sea, options=options or CheckOptions())
     return Outcome(model, f"master {execution.label}", report)

@@ -7,13 +7,13 @@ import os
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from sla_sea.analysis.checker import CheckOptions
 from sla_sea.analysis.coincidence import DEFAULT_MAX_PATHS
 from sla_sea.app import run_check
 from sla_sea.cli.chains import add_option as chains_option
-from sla_sea.cli.options import MASTER_CHOICES, base_step, whole
+from sla_sea.cli.options import add_master_options, master_choice, whole
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.loader import LoadLimits
 from sla_sea.outcome import EXIT_USAGE, Outcome, outcome_code
@@ -22,9 +22,6 @@ from sla_sea.render import renderer
 from sla_sea.render.protocol import RenderOptions
 from sla_sea.render.text import Style, render_diagnostics, summaries
 from sla_sea.semantics.chain import DEFAULT_MAX_INSTANCES
-
-if TYPE_CHECKING:
-    from sla_sea.masters.plan import MasterChoice
 
 FORMATS = ("auto", *RENDERERS)
 
@@ -52,18 +49,7 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
         metavar="mapping",
         help="SEA file(s) (mapping.yaml); none: the SEA of the model's master (structure: only)",
     )
-    p.add_argument(
-        "--master",
-        choices=MASTER_CHOICES,
-        help="for a structure: model, the master that runs its configuration: its periods"
-        " (and, without a mapping, its SEA) are checked; overrides the file's master:",
-    )
-    p.add_argument(
-        "--base-step",
-        type=base_step,
-        metavar="SECONDS",
-        help="that master's base step (0.01, or 10ms; FMPy: its step_size); overrides base_step:",
-    )
+    add_master_options(p, "checked")
     p.add_argument(
         "--format",
         "-f",
@@ -145,22 +131,6 @@ def render(
         return renderer(fmt)(outcomes, sources, options)
 
 
-def _master(args: argparse.Namespace) -> MasterChoice | None:
-    """``--master`` and ``--base-step`` as the loader takes them (None: the file's choice)."""
-    if args.master is None and args.base_step is None:
-        return None
-    # Only with the options: `sla-check` alone loads no master.
-    from sla_sea.masters.basestep import parse_base_step  # noqa: PLC0415
-    from sla_sea.masters.plan import BaseStep, MasterChoice  # noqa: PLC0415
-
-    base = None
-    if args.base_step is not None:
-        seconds = parse_base_step(args.base_step)
-        assert seconds is not None  # the option's type refused anything else
-        base = BaseStep(seconds, None, f"`--base-step {args.base_step}`")
-    return MasterChoice(args.master, base)
-
-
 def run(args: argparse.Namespace) -> int:
     fmt = args.format
     if fmt == "auto":
@@ -181,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
     if args.chains is not None:
         from sla_sea.cli import chains  # noqa: PLC0415 - only with --chains
     outcomes, sources = run_check(
-        args.model, list(args.mappings), options, limits, master=_master(args)
+        args.model, list(args.mappings), options, limits, master=master_choice(args)
     )
     color = _use_color(args, sys.stdout)
     style = Style(color=color)

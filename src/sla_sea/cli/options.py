@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # the checker's start-up loads no `fractions` (a test pins its modules)
     from fractions import Fraction
 
+    from sla_sea.masters.plan import MasterChoice
+
 #: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
 #: the options loads no importer (a test keeps the two equal).
 MASTER_CHOICES = ("libcosim", "ecos", "fmpy")
@@ -129,3 +131,35 @@ def step_size(text: str) -> Fraction:
     if seconds is None:
         raise _fail(EXPECTED, text)
     return seconds
+
+
+def add_master_options(p: argparse.ArgumentParser, what: str) -> None:
+    """``--master`` and ``--base-step``, as ``sla-check`` and ``sla plot`` take them."""
+    p.add_argument(
+        "--master",
+        choices=MASTER_CHOICES,
+        help="for a structure: model, the master that runs its configuration: its periods"
+        f" (and, without a mapping, its SEA) are {what}; overrides the file's master:",
+    )
+    p.add_argument(
+        "--base-step",
+        type=base_step,
+        metavar="SECONDS",
+        help="that master's base step (0.01, or 10ms; FMPy: its step_size); overrides base_step:",
+    )
+
+
+def master_choice(args: argparse.Namespace) -> MasterChoice | None:
+    """``--master`` and ``--base-step`` as the loader takes them (None: the file's choice)."""
+    if args.master is None and args.base_step is None:
+        return None
+    # Only with the options: `sla-check` alone loads no master.
+    from sla_sea.masters.basestep import parse_base_step  # noqa: PLC0415
+    from sla_sea.masters.plan import BaseStep, MasterChoice  # noqa: PLC0415
+
+    base = None
+    if args.base_step is not None:
+        seconds = parse_base_step(args.base_step)
+        assert seconds is not None  # the option's type refused anything else
+        base = BaseStep(seconds, None, f"`--base-step {args.base_step}`")
+    return MasterChoice(args.master, base)

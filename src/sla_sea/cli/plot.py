@@ -1,4 +1,7 @@
-"""``sla plot MODEL MAPPING -o timeline.svg|png``: draw the predicted execution.
+"""``sla plot MODEL [MAPPING] -o timeline.svg|png``: draw the predicted execution.
+
+Without a mapping, the SEA of the model's master is drawn (a ``structure:``
+model, ``--master``), as ``sla-check`` checks it.
 
 The picture format comes from the extension of ``-o``. matplotlib is imported
 only when this command runs (``pip install sla_sea[plot]``).
@@ -11,7 +14,7 @@ import sys
 from pathlib import Path as FsPath
 from typing import Any
 
-from sla_sea.cli.options import whole
+from sla_sea.cli.options import add_master_options, master_choice, whole
 from sla_sea.diagnostics import LoadError
 from sla_sea.optional import require
 from sla_sea.source import Span
@@ -22,14 +25,21 @@ def add_parser(sub: Any) -> None:
         "plot",
         help="draw the predicted execution timeline",
         description=(
-            "Draw the predicted execution of MODEL under MAPPING: one lane per processor, "
+            "Draw the predicted execution of MODEL under MAPPING (without one, the SEA of "
+            "the model's master): one lane per processor, "
             "one box per model instance, arrows from each read to the producer instance it "
             "reads. By default every violated constraint is drawn at its first violating "
             "instance (a latency: its worst chain), on a linear time axis."
         ),
     )
     p.add_argument("model", help="the SLA file (model.yaml)")
-    p.add_argument("mapping", help="the SEA file (mapping.yaml)")
+    p.add_argument(
+        "mapping",
+        nargs="?",
+        help="the SEA file (mapping.yaml); without it, the SEA of the model's master"
+        " (a structure: model)",
+    )
+    add_master_options(p, "drawn")
     p.add_argument("-o", "--output", required=True, help="picture file: .svg or .png")
     p.add_argument("--from", dest="start", type=whole(0), help="first logical time drawn")
     p.add_argument("--to", dest="stop", type=whole(0), help="logical time where drawing stops")
@@ -60,7 +70,7 @@ def add_parser(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from sla_sea.analysis.checker import check  # noqa: PLC0415
-    from sla_sea.app import load_inputs  # noqa: PLC0415
+    from sla_sea.app import load_inputs, master_sea  # noqa: PLC0415
     from sla_sea.diagnostics import InputError  # noqa: PLC0415
     from sla_sea.loader import parse_path  # noqa: PLC0415
 
@@ -73,8 +83,10 @@ def run(args: argparse.Namespace) -> int:
             "  = help: name the output `timeline.svg` or `timeline.png`\n"
         )
         return 2
-    inputs = load_inputs(args.model, [args.mapping])
-    sla, (sea,) = inputs.sla, inputs.seas
+    mappings = [args.mapping] if args.mapping is not None else []
+    inputs = load_inputs(args.model, mappings, master=master_choice(args))
+    sla = inputs.sla
+    sea = inputs.seas[0] if inputs.seas else master_sea(inputs)
     sources = dict(inputs.sources)
     try:
         paths = []
