@@ -197,6 +197,29 @@ Constraint = LatencyConstraint | CoincidenceConstraint
 
 
 @dataclass(frozen=True, slots=True)
+class StepRange:
+    """A simulator whose step the search may change (``tune:``): ``steps`` are the values
+    in ``low..high`` (time units) that the master can run, ascending, never empty."""
+
+    model: str
+    low: int
+    high: int
+    steps: tuple[int, ...]
+    span: Span | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Tuning:
+    """The ``tune:`` section: the step ranges, the master (its grid and exchange rule),
+    its base step in ticks, and the configuration the steps are written back to."""
+
+    ranges: tuple[StepRange, ...]
+    master: str = "libcosim"
+    base_step: int = 1
+    configuration: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class Sla:
     """Simulation Logical Architecture: models, dataflows and constraints."""
 
@@ -212,6 +235,8 @@ class Sla:
     warnings: tuple[Diagnostic, ...] = field(default=(), compare=False)
     #: Texts of the imported configuration files, by name, for diagnostics' snippets.
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+    #: The step sizes a search may change (``tune:``), if the file says.
+    tuning: Tuning | None = field(default=None, compare=False)
     _by_name: Mapping[str, Model] = field(init=False, repr=False, compare=False)
     _feeding: Mapping[tuple[str, str], Dataflow] = field(init=False, repr=False, compare=False)
     _into: Mapping[str, tuple[Dataflow, ...]] = field(init=False, repr=False, compare=False)

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from math import gcd, lcm
+from typing import Generic, TypeVar
 
 from sla_sea.analysis.coincidence import group_paths
 from sla_sea.model import (
@@ -44,6 +45,11 @@ MAX_PATHS = 10_000
 PAIRWISE_PATHS = 2
 #: Above this many delay combinations on one path, a group is left to the cut loop.
 MAX_PATH_COMBINATIONS = 20_000
+
+#: A path's latency at each steady consumer instance, indexed by the consumer
+#: instance number ``k`` (instant ``offset + k * period``) modulo the path's
+#: window in consumer periods. Two paths with equal profiles behave identically.
+Profile = tuple[int, ...]
 
 
 # --- exact hop behaviour ------------------------------------------------------
@@ -122,20 +128,39 @@ def holds(
 ) -> bool:
     """Whether ``constraint`` holds when its hops have ``delays`` (the checker's semantics)."""
     if isinstance(constraint, LatencyConstraint):
-        ch = _chain(sla, constraint.path, delays)
+        return chains_hold(sla, constraint, [_chain(sla, constraint.path, delays)])
+    return chains_hold(sla, constraint, [_chain(sla, p, delays) for p in paths])
+
+
+def chains_hold(sla: Sla, constraint: Constraint, chains: Sequence[Chain]) -> bool:
+    """Whether ``constraint`` holds on the chains of its paths (one for a latency constraint).
+
+    The checker's semantics, instance by instance over one steady-state window;
+    the chains carry the read rules (of hop delays, or of a master's SEA).
+    """
+    if isinstance(constraint, LatencyConstraint):
+        ch = chains[0]
         instants = ch.instants(ch.steady_from, ch.window // ch.consumer_period)
         bounds = (constraint.min, constraint.max)
         return scan(instants, ch.latency, bounds, stop_at_violation=True).violations == 0
-    if not paths:
+    if not chains:
         return True
     cons = sla.model(constraint.consumer)
-    chains = [_chain(sla, p, delays) for p in paths]
     count = group_window(chains, cons.period) // cons.period
     start = max(ch.steady_from for ch in chains)
     instants = consumer_instants(cons.offset, cons.period, start, count)
     spread = functools.partial(group_spread, chains)
     bounds = (None, constraint.tolerance)
     return scan(instants, spread, bounds, stop_at_violation=True).violations == 0
+
+
+def chain_profile(ch: Chain) -> Profile:
+    """The latency profile of a chain (see ``Profile``)."""
+    n = ch.window // ch.consumer_period
+    lat = [0] * n
+    for t in ch.instants(ch.steady_from, n):
+        lat[((t - ch.consumer_offset) // ch.consumer_period) % n] = ch.latency(t)
+    return tuple(lat)
 
 
 def constraint_paths(sla: Sla, c: Constraint) -> tuple[Path, ...]:
@@ -156,20 +181,14 @@ def constraint_hops(paths: Sequence[Path]) -> tuple[Dataflow, ...]:
 #: A partial assignment of delays to hops: ``((dataflow, delay), ...)``.
 NoGood = tuple[tuple[Dataflow, int], ...]
 
-#: A path's latency at each steady consumer instance, indexed by the consumer
-#: instance number ``k`` (instant ``offset + k * period``) modulo the path's
-#: window in consumer periods. Two paths with equal profiles behave identically.
-Profile = tuple[int, ...]
+#: What an assignment assigns to: hops (their delays) for the allocator, simulators
+#: (their steps) for the step-size search.
+K = TypeVar("K", bound=Hashable)
 
 
 def path_profile(sla: Sla, path: Path, delays: Mapping[Dataflow, int]) -> Profile:
     """The latency profile of ``path`` when its hops have ``delays`` (see ``Profile``)."""
-    ch = _chain(sla, path, delays)
-    n = ch.window // ch.consumer_period
-    lat = [0] * n
-    for t in ch.instants(ch.steady_from, n):
-        lat[((t - ch.consumer_offset) // ch.consumer_period) % n] = ch.latency(t)
-    return tuple(lat)
+    return chain_profile(_chain(sla, path, delays))
 
 
 def profiles_coincide(a: Profile, b: Profile, tolerance: int) -> bool:
@@ -183,34 +202,35 @@ def profiles_coincide(a: Profile, b: Profile, tolerance: int) -> bool:
 
 
 @dataclass(frozen=True, slots=True)
-class PathCode:
-    """One path of a pairwise-encoded group: which delays give which profile."""
+class PathCode(Generic[K]):
+    """One path of a pairwise-encoded group: which choices (delays, steps) give which profile."""
 
     path: Path
-    hops: tuple[Dataflow, ...]
-    #: Distinct profiles of the path over all its delay combinations.
+    #: What the choices are made for: the path's hops, or its simulators whose step may change.
+    hops: tuple[K, ...]
+    #: Distinct profiles of the path over all its choice combinations.
     profiles: tuple[Profile, ...]
     #: ``(partial assignment, profile index)``: every completion has that profile.
-    implications: tuple[tuple[NoGood, int], ...]
+    implications: tuple[tuple[tuple[tuple[K, int], ...], int], ...]
 
 
 @dataclass(frozen=True, slots=True)
-class PairwiseEncoding:
+class PairwiseEncoding(Generic[K]):
     """A coincidence group as its pairs of paths (exact; ``docs/allocation.md``)."""
 
-    paths: tuple[PathCode, ...]
+    paths: tuple[PathCode[K], ...]
     #: ``(i, q, j, profiles of path j within tolerance of profile q of path i)``,
     #: only where that is not every profile of ``j``.
     support: tuple[tuple[int, int, int, tuple[int, ...]], ...]
 
-    def profile_index(self, i: int, delays: Mapping[Dataflow, int]) -> int:
+    def profile_index(self, i: int, delays: Mapping[K, int]) -> int:
         """The profile path ``i`` has when its hops have ``delays`` (as the MILP forces it)."""
         for partial, q in self.paths[i].implications:
             if all(delays[h] == d for h, d in partial):
                 return q
         raise ValueError(f"delays outside the domains of path {i}")
 
-    def violated_pair(self, delays: Mapping[Dataflow, int]) -> tuple[int, int] | None:
+    def violated_pair(self, delays: Mapping[K, int]) -> tuple[int, int] | None:
         """A pair of paths the MILP rows forbid under ``delays``, or None if they allow them."""
         q = [self.profile_index(i, delays) for i in range(len(self.paths))]
         for i, qi, j, ok in self.support:
@@ -232,18 +252,17 @@ class ConstraintEncoding:
     #: Forbidden partial delay assignments (an empty one: the constraint never holds).
     nogoods: tuple[NoGood, ...] = ()
     #: Groups encoded through their pairs of paths instead of ``nogoods``.
-    pairwise: PairwiseEncoding | None = None
+    pairwise: PairwiseEncoding[Dataflow] | None = None
 
 
-def _implications(
-    hops: Sequence[Dataflow],
-    domains: Sequence[tuple[int, ...]],
+def implications(
+    hops: Sequence[K],
     profile_of: Mapping[tuple[int, ...], int],
-) -> tuple[tuple[NoGood, int], ...]:
+) -> tuple[tuple[tuple[tuple[K, int], ...], int], ...]:
     """Shortest prefixes (in the better of two hop orders) that fix the profile."""
 
-    def split(order: Sequence[int]) -> list[tuple[NoGood, int]]:
-        out: list[tuple[NoGood, int]] = []
+    def split(order: Sequence[int]) -> list[tuple[tuple[tuple[K, int], ...], int]]:
+        out: list[tuple[tuple[tuple[K, int], ...], int]] = []
         # Depth-first over a prefix tree of the hops in ``order``.
         stack: list[tuple[int, list[tuple[int, ...]]]] = [(0, list(profile_of))]
         while stack:
@@ -273,14 +292,14 @@ def encode_pairwise(
     paths: Sequence[Path],
     candidates: Sequence[int],
     phases: bool = False,
-) -> PairwiseEncoding | None:
+) -> PairwiseEncoding[Dataflow] | None:
     """The group as pairs of paths, or None when one path has too many delay combinations.
 
     ``max - min <= tol`` over the group iff every pair is within ``tol``, and a
     pair's verdict depends only on the two paths' profiles (the read rule makes
     each path's latency periodic once it is steady; ``docs/allocation.md``).
     """
-    codes: list[PathCode] = []
+    codes: list[PathCode[Dataflow]] = []
     for p in paths:
         hops = constraint_hops((p,))
         domains = [delay_domain(sla, h, candidates, phases) for h in hops]
@@ -294,16 +313,23 @@ def encode_pairwise(
         for combo in itertools.product(*domains):
             prof = path_profile(sla, p, dict(zip(hops, combo, strict=True)))
             profile_of[combo] = index.setdefault(prof, len(index))
-        codes.append(PathCode(p, hops, tuple(index), _implications(hops, domains, profile_of)))
+        codes.append(PathCode(p, hops, tuple(index), implications(hops, profile_of)))
+    return PairwiseEncoding(tuple(codes), pair_support(codes, c.tolerance))
+
+
+def pair_support(
+    codes: Sequence[PathCode[K]], tolerance: int
+) -> tuple[tuple[int, int, int, tuple[int, ...]], ...]:
+    """Every pair's support rows (see ``PairwiseEncoding.support``)."""
     support: list[tuple[int, int, int, tuple[int, ...]]] = []
     for i, j in itertools.permutations(range(len(codes)), 2):
-        compat = _compatible(codes[i].profiles, codes[j].profiles, c.tolerance)
+        compat = compatible(codes[i].profiles, codes[j].profiles, tolerance)
         every = len(codes[j].profiles)
         support.extend((i, q, j, ok) for q, ok in enumerate(compat) if len(ok) < every)
-    return PairwiseEncoding(tuple(codes), tuple(support))
+    return tuple(support)
 
 
-def _compatible(
+def compatible(
     a: Sequence[Profile], b: Sequence[Profile], tolerance: int
 ) -> list[tuple[int, ...]]:
     """For each profile of ``a``, the indices of the profiles of ``b`` within ``tolerance``."""
@@ -360,10 +386,23 @@ def encode_constraint(
     verdict: dict[tuple[int, ...], bool] = {}
     for combo in itertools.product(*domains):
         verdict[combo] = holds(sla, c, paths, dict(zip(hops, combo, strict=True)))
+    return ConstraintEncoding(c, paths, hops, True, count, generalise(hops, domains, verdict))
+
+
+def generalise(
+    keys: Sequence[K],
+    domains: Sequence[tuple[int, ...]],
+    verdict: Mapping[tuple[int, ...], bool],
+) -> tuple[tuple[tuple[K, int], ...], ...]:
+    """The forbidden combinations of ``verdict`` as no-goods, generalised greedily.
+
+    A key is dropped from a no-good when every value it can take is forbidden
+    with the others fixed, which keeps each row as strong as is valid; above
+    ``MAX_REDUCE`` combinations they are kept as they are.
+    """
     forbidden = [k for k, ok in verdict.items() if not ok]
-    if count > MAX_REDUCE:
-        nogoods = tuple(tuple(zip(hops, k, strict=True)) for k in forbidden)
-        return ConstraintEncoding(c, paths, hops, True, count, nogoods)
+    if len(verdict) > MAX_REDUCE:
+        return tuple(tuple(zip(keys, k, strict=True)) for k in forbidden)
     patterns: list[tuple[int | None, ...]] = []
 
     def covered(k: tuple[int, ...]) -> bool:
@@ -385,10 +424,9 @@ def encode_constraint(
             if all_forbidden(tuple(trial)):
                 pat = trial
         patterns.append(tuple(pat))
-    nogoods = tuple(
-        tuple((h, v) for h, v in zip(hops, pat, strict=True) if v is not None) for pat in patterns
+    return tuple(
+        tuple((h, v) for h, v in zip(keys, pat, strict=True) if v is not None) for pat in patterns
     )
-    return ConstraintEncoding(c, paths, hops, True, count, nogoods)
 
 
 def model_load(sla: Sla, name: str) -> float:

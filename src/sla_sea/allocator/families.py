@@ -13,7 +13,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 from sla_sea.allocator.config import AllocationOptions
-from sla_sea.allocator.encoding import NoGood, PairwiseEncoding, delay_domain
+from sla_sea.allocator.encoding import K, PairwiseEncoding, delay_domain
 from sla_sea.allocator.milp import Milp
 from sla_sea.model import Dataflow, Sla
 
@@ -322,9 +322,9 @@ def _zero_delay(b: Rows, df: Dataflow) -> int:
 
 
 def nogood_row(
-    indicator: Mapping[tuple[Dataflow, int], Mapping[int, float]], nogood: NoGood
+    indicator: Mapping[tuple[K, int], Mapping[int, float]], nogood: Iterable[tuple[K, int]]
 ) -> dict[int, float]:
-    """The coefficients of ``sum(delta)`` over the delays of ``nogood``."""
+    """The coefficients of ``sum(delta)`` over the choices of ``nogood`` (delays, steps)."""
     coeffs: dict[int, float] = {}
     for df, d in nogood:
         for k, v in indicator[(df, d)].items():
@@ -334,9 +334,9 @@ def nogood_row(
 
 def add_pairwise(
     milp: Milp,
-    indicator: Mapping[tuple[Dataflow, int], Mapping[int, float]],
+    indicator: Mapping[tuple[K, int], Mapping[int, float]],
     name: str,
-    pw: PairwiseEncoding,
+    pw: PairwiseEncoding[K],
 ) -> None:
     """Profile binaries per path, the delays that imply them, and each pair's support rows."""
     y: list[list[int]] = []

@@ -9,24 +9,76 @@ partitioner's incumbent, or a proposal) is kept throughout.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any, Generic, Protocol, TypeVar
 
 from sla_sea.allocator.adapter import solve_milp
+from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.outcome import RESERVE, MilpOutcome
-from sla_sea.allocator.problem import AllocationError, AllocationProblem, decode
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.result import ERROR, FEASIBLE, INFEASIBLE, OPTIMAL, UNKNOWN
-from sla_sea.allocator.verify import Verdict, problem_value, structural_problems, verify
 from sla_sea.allocator.warm import Best
 from sla_sea.analysis.report import Report
 from sla_sea.model import Sea
 
 
+class Judged(Protocol):
+    """The checker's verdict on a proposal (``verify.Verdict`` and the like)."""
+
+    @property
+    def ok(self) -> bool: ...
+
+    @property
+    def report(self) -> Report: ...
+
+    @property
+    def cuts(self) -> Sequence[tuple[str, Any]]:
+        """``(constraint name, no-good)`` per violated constraint."""
+        ...
+
+
+class Proposals(Protocol):
+    """A problem the loop can run: its MILP, how a solution reads as a SEA, the checker's word.
+
+    The allocator's problem (``problem.AllocationProblem``: partition, order and
+    timesteps) and the step-size search's (``tune.problem.TuneProblem``) both are.
+    """
+
+    milp: Milp
+    #: How many cut rows the loop has appended.
+    cuts: int
+
+    @property
+    def lazy(self) -> bool:
+        """Some constraint is left to cuts, so a proposal may fail the checker."""
+        ...
+
+    def add_nogood(self, nogood: Any, name: str) -> None:
+        """Forbid a combination of the MILP's choices (one of the judge's cuts)."""
+        ...
+
+    def propose(self, values: Sequence[float]) -> Sea:
+        """The SEA a MILP solution encodes."""
+        ...
+
+    def judge(self, sea: Sea) -> Judged:
+        """The checker's verdict on ``sea`` and its cuts (raises when it cannot verify)."""
+        ...
+
+    def value(self, sea: Sea) -> float:
+        """What the user asked to minimise, on ``sea``."""
+        ...
+
+
+P = TypeVar("P", bound=Proposals)
+
+
 @dataclass(slots=True)
-class SearchLoop:
+class SearchLoop(Generic[P]):
     """The propose-verify-cut loop on one problem (mutable run state)."""
 
-    problem: AllocationProblem
+    problem: P
     deadline: float | None
     mip_gap: float
     solver: str = "highs"
@@ -77,7 +129,7 @@ class SearchLoop:
         the line shows what the user asked to minimise.
         """
         best = best or self.best
-        return None if best is None else problem_value(self.problem, best.sea)
+        return None if best is None else self.problem.value(best.sea)
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else self.deadline - time.perf_counter()
@@ -93,7 +145,7 @@ class SearchLoop:
         verified mapping is kept while later solves try to improve on it.
         """
         # Halve only while the last proposal was cut (or before the first one).
-        halve = any(not e.exact for e in self.problem.encodings)
+        halve = self.problem.lazy
 
         def give_up(status: str) -> tuple[str, Sea | None, Report | None]:
             best = self.best
@@ -136,7 +188,7 @@ class SearchLoop:
                         continue
                     return give_up(UNKNOWN)
                 return give_up(ERROR)
-            sea = decode(self.problem, out.values)
+            sea = self.problem.propose(out.values)
             verdict = self._verify(sea)
             if verdict is None:
                 return give_up(UNKNOWN)
@@ -155,7 +207,7 @@ class SearchLoop:
                     return give_up(UNKNOWN)
                 halve = False
                 continue
-            halve = any(not e.exact for e in self.problem.encodings)
+            halve = self.problem.lazy
             for name, nogood in verdict.cuts:
                 self.problem.cuts += 1
                 self.problem.add_nogood(nogood, f"cut{self.problem.cuts}[{name}]")
@@ -168,25 +220,17 @@ class SearchLoop:
         if self.progress is not None:
             self.progress.update(f"exact search ({self.solves} solves)", self.shown(), self.bound)
 
-    def _verify(self, sea: Sea) -> Verdict | None:
+    def _verify(self, sea: Sea) -> Judged | None:
         """The checker's verdict on a proposal; None when interrupted.
 
         Raises:
             AllocationError: the checker cannot verify it, or it breaks the MILP's structure.
         """
         try:
-            verdict = verify(self.problem, sea)
+            return self.problem.judge(sea)
         except KeyboardInterrupt:
             self.interrupted = True
             return None
-        if verdict.errors:
-            msg = "the checker cannot verify the proposed mapping: " + "; ".join(verdict.errors)
-            raise AllocationError(msg)
-        broken = structural_problems(self.problem, sea)
-        if broken:
-            msg = "internal error: the decoded mapping breaks " + "; ".join(broken)
-            raise AllocationError(msg)
-        return verdict
 
 
 def _inconsistent(out: MilpOutcome, mip_gap: float) -> bool:

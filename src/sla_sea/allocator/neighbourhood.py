@@ -116,7 +116,9 @@ def _groups(problem: AllocationProblem, start: Sequence[float], size: int) -> li
     return ranked if size == 2 else ranked[:GROUPS]
 
 
-def improve(loop: SearchLoop, opts: AllocationOptions, *, fresh: bool) -> dict[str, Any]:
+def improve(
+    loop: SearchLoop[AllocationProblem], opts: AllocationOptions, *, fresh: bool
+) -> dict[str, Any]:
     """Run the search on ``loop``'s verified mapping when it applies; its details.
 
     It applies to a fresh ``traffic`` search with HiGHS from a completed

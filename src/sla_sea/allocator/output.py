@@ -21,6 +21,8 @@ def render_mapping(sea: Sea, header: tuple[str, ...] = ()) -> str:
     """``sea`` as ``mapping.yaml`` text; ``timestep`` only where it was given or chosen."""
     lines = [f"# {h}" if h else "#" for h in header]
     lines.append(f"sea: {_scalar(sea.name)}")
+    if sea.exchange != "every-step":
+        lines.append(f"exchange: {sea.exchange}")
     lines.append("processors:")
     for p in sea.processors:
         order = ", ".join(_scalar(m) for m in p.order)

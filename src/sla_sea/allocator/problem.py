@@ -26,6 +26,7 @@ from sla_sea.allocator.encoding import (
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.objective import add_objective, add_repair_objective, needed_pairs
 from sla_sea.allocator.pairs import add_pair_families, applies
+from sla_sea.allocator.verify import Verdict, problem_value, structural_problems, verify
 from sla_sea.model import Constraint, Dataflow, Processor, Sea, Sla, default_timestep
 
 
@@ -57,6 +58,35 @@ class AllocationProblem:
     def add_nogood(self, nogood: NoGood, name: str) -> None:
         """Forbid the delay assignment ``nogood`` (``not all of these together``)."""
         self.milp.add(fam.nogood_row(self.indicator, nogood), None, len(nogood) - 1, name)
+
+    # -- what the propose-verify-cut loop asks of a problem (``loop.Proposals``) --
+
+    @property
+    def lazy(self) -> bool:
+        """Some constraint is left to the cut loop (not encoded up front)."""
+        return any(not e.exact for e in self.encodings)
+
+    def propose(self, values: Sequence[float]) -> Sea:
+        return decode(self, values)
+
+    def judge(self, sea: Sea) -> Verdict:
+        """The checker's verdict on ``sea``, with the cuts for what fails.
+
+        Raises:
+            AllocationError: the checker cannot verify it, or it breaks the MILP's structure.
+        """
+        verdict = verify(self, sea)
+        if verdict.errors:
+            msg = "the checker cannot verify the proposed mapping: " + "; ".join(verdict.errors)
+            raise AllocationError(msg)
+        broken = structural_problems(self, sea)
+        if broken:
+            msg = "internal error: the decoded mapping breaks " + "; ".join(broken)
+            raise AllocationError(msg)
+        return verdict
+
+    def value(self, sea: Sea) -> float:
+        return problem_value(self, sea)
 
 
 def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str]) -> None:

@@ -24,6 +24,7 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.neighbourhood import improve
 from sla_sea.allocator.problem import (
     AllocationError,
+    AllocationProblem,
     build_problem,
     validate_request,
 )
@@ -218,7 +219,9 @@ def _allocate_once(
     return _no_mapping(status, loop, result, sla, opts, processors, deadline, explain=explain)
 
 
-def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | None]:
+def _search(
+    loop: SearchLoop[AllocationProblem], solver: str
+) -> tuple[str, Sea | None, Report | None]:
     """Run the loop (unless there is nothing to run); Ctrl-C keeps the best verified mapping."""
     try:
         if solver != "none" and not loop.interrupted:
@@ -231,7 +234,7 @@ def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | No
     return FEASIBLE, best.sea, best.report
 
 
-def _note(status: str, loop: SearchLoop, solver: str) -> str:
+def _note(status: str, loop: SearchLoop[AllocationProblem], solver: str) -> str:
     last = loop.last
     if loop.interrupted:
         return "interrupted; best verified mapping so far"
@@ -246,7 +249,7 @@ def _note(status: str, loop: SearchLoop, solver: str) -> str:
 
 def _no_mapping(  # noqa: PLR0917 - the run's pieces, handed over once
     status: str,
-    loop: SearchLoop,
+    loop: SearchLoop[AllocationProblem],
     result: Callable[..., AllocationResult],
     sla: Sla,
     opts: AllocationOptions,

@@ -9,14 +9,25 @@ every mapping (a constraint's verdict depends on its hops' delays only).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Protocol
 
-from sla_sea.allocator.encoding import NoGood, constraint_hops, model_load
-from sla_sea.allocator.problem import AllocationProblem
+from sla_sea.allocator.config import AllocationOptions
+from sla_sea.allocator.encoding import ConstraintEncoding, NoGood, constraint_hops, model_load
 from sla_sea.allocator.repair import distance
 from sla_sea.analysis.checker import check
 from sla_sea.analysis.report import Report
 from sla_sea.model import Sea, Sla
 from sla_sea.semantics.readrule import read_rule
+
+
+class AllocationProblem(Protocol):
+    """What verification reads of an allocation problem (``problem.AllocationProblem``)."""
+
+    sla: Sla
+    options: AllocationOptions
+    processors: tuple[str, ...]
+    encodings: tuple[ConstraintEncoding, ...]
+    near: Sea | None
 
 
 @dataclass(frozen=True, slots=True)

@@ -11,6 +11,7 @@ import sys
 from typing import Any
 
 from sla_sea import __version__
+from sla_sea.cli import tune
 from sla_sea.cli.options import assignment, name_list, positive_number, whole
 
 OBJECTIVE_TEXT = {
@@ -119,6 +120,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--sea-name", help="name of the generated SEA")
     p.add_argument("-o", "--output", help="write the mapping here (default: stdout)")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the outcome line")
+    tune.add_options(p)
 
 
 def _pairs(items: list[str], what: str) -> dict[str, str]:
@@ -209,10 +211,12 @@ def _run(args: argparse.Namespace) -> int:
     # Before any work: the solver stack is an extra (exit 2, one line naming it).
     for name in ("numpy", "scipy", "cvxpy", "highspy"):
         require(name, purpose="`sla allocate`", extra="allocate")
-    problem = _check_numbers(args)
+    problem = _check_numbers(args) or tune.misused(args)
     if problem:
         sys.stderr.write(f"error: {problem}\n")
         return 2
+    if args.tune_steps:
+        return tune.run(args)
     # Bad input (the options file too): the same located report with snippets as
     # every command (app layer).
     inputs, config = load_allocation(args.model, args.near, args.config)

@@ -35,6 +35,8 @@ class Element:
     text: str = ""
     #: Warnings about the document as a whole (set on the root only).
     notes: tuple[Diagnostic, ...] = ()
+    #: Byte offset of the start tag's ``<`` in the document (for edits in place).
+    offset: int = -1
     #: Children by tag, for ``find``.
     _index: dict[str, list[Element]] = field(
         init=False, repr=False, compare=False, default_factory=dict
@@ -72,6 +74,7 @@ class _Open:
     span: Span
     children: list[Element] = field(default_factory=list)
     text: list[str] = field(default_factory=list)
+    offset: int = -1
 
 
 def _split(name: str) -> tuple[str, str]:
@@ -146,7 +149,8 @@ class _Tree:
             )
         uri, local = self.split(name)
         plain = {self.split(k)[1]: v for k, v in attrs.items()}
-        self.stack.append(_Open(local, uri, plain, self.tag_span()))
+        offset = self.parser.CurrentByteIndex
+        self.stack.append(_Open(local, uri, plain, self.tag_span(), offset=offset))
 
     def end(self, _name: str) -> None:
         node = self.stack.pop()
@@ -157,6 +161,7 @@ class _Tree:
             tuple(node.children),
             node.span,
             "".join(node.text).strip(),
+            offset=node.offset,
         )
         if self.stack:
             self.stack[-1].children.append(element)

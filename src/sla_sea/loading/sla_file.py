@@ -52,6 +52,7 @@ _SLA_KEYS: Final = (
     "constraints",
     "structure",
     "periods",
+    "tune",
 )
 MINIMAL_SLA: Final = ("sla: example", "time_unit: ms", "models: {A: {period: 10}}")
 
@@ -107,6 +108,12 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
         constraints_node = fields.get("constraints")
         if constraints_node is not None:
             constraints = self._constraints(constraints_node)
+        tune_node = fields.get("tune")
+        tuning = None
+        if tune_node is not None and (structure_node is None or self.imported is not None):
+            from sla_sea.loading.tune_section import read_tune  # noqa: PLC0415 - as `structure:`
+
+            tuning = read_tune(self, tune_node, fields.keys["tune"].span, unit_node is not None)
         if self.report.count or name is None or self.unit is None:
             return None
         imported = self.imported
@@ -116,6 +123,7 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
             models=(*imported.models.values(), *self.models) if imported else tuple(self.models),
             warnings=imported.structure.warnings if imported else (),
             sources=self.sources,
+            tuning=tuning,
             dataflows=tuple(self.dataflows),
             constraints=constraints,
             description=description,
