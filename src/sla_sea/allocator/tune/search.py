@@ -129,8 +129,8 @@ def tune_steps(
     until = None if deadline is None else start + ENCODE_SHARE * (deadline - start)
     problem = build(space, encode_until=until)
     loop = SearchLoop(problem, deadline, _mip_gap(problem), solver, progress=progress)
-    if before.ok:
-        # The current steps hold: the answer to beat, and a start for HiGHS.
+    if before.ok and all(now[m] in space.choices[m] for m in space.names):
+        # The current steps hold and are allowed: the answer to beat, and a start for HiGHS.
         loop.best = Best(problem.adopt(now), before, objective_of(problem, now))
         loop.start = problem.values_of(now)
     try:
