@@ -15,6 +15,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
+from sla_sea.model import EXCHANGES
+
 Objective = Literal["traffic", "balance", "processors"]
 TimestepRule = Literal["gcd", "free"]
 
@@ -45,6 +47,7 @@ CONFIG_KEYS: tuple[str, ...] = (
     "solver",
     "partitioner",
     "sdp_bound",
+    "exchange",
 )
 
 
@@ -85,6 +88,9 @@ class AllocationOptions:
     partitioner: str = "auto"
     #: The semidefinite lower bound on the traffic (``docs/allocation.md``).
     sdp_bound: str = "auto"
+    #: How the mapping's processors exchange values (``docs/semantics.md``, the read
+    #: rule): at every step, or at common step boundaries as libcosim does.
+    exchange: str = "every-step"
 
     @property
     def processor_names(self) -> tuple[str, ...]:
@@ -133,6 +139,7 @@ def option_problems(opts: AllocationOptions) -> list[str]:
         ("solver", SOLVER_NAMES),
         ("partitioner", PARTITIONER_NAMES),
         ("sdp_bound", SDP_MODES),
+        ("exchange", EXCHANGES),
     ):
         value = getattr(opts, key)
         if value not in allowed:
@@ -146,6 +153,8 @@ def option_problems(opts: AllocationOptions) -> list[str]:
         for p, t in opts.timesteps.items()
         if not _positive(t, integer=True)
     )
+    if opts.exchange == "common-steps" and opts.phases:
+        problems.append("`phases` cannot go with `exchange: common-steps` (steps count from 0)")
     problems.extend(_group_problems("together", opts.together))
     problems.extend(_group_problems("apart", opts.apart))
     return problems

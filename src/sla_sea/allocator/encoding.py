@@ -13,13 +13,21 @@ the two profiles are within the tolerance (``encode_pairwise``).
 
 from __future__ import annotations
 
-import functools
 import itertools
-from collections.abc import Hashable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from math import gcd, lcm
-from typing import Generic, TypeVar
 
+from sla_sea.allocator.nogoods import (
+    PairwiseEncoding,
+    PathCode,
+    Profile,
+    chain_profile,
+    chains_hold,
+    generalise,
+    implications,
+    pair_support,
+)
 from sla_sea.analysis.coincidence import group_paths
 from sla_sea.model import (
     CoincidenceConstraint,
@@ -31,13 +39,10 @@ from sla_sea.model import (
     Sla,
     default_timestep,
 )
-from sla_sea.optional import require
-from sla_sea.semantics.chain import Chain, consumer_instants, group_spread, group_window, scan
+from sla_sea.semantics.chain import Chain
 
 #: Above this many hop-delay combinations, a constraint is left to the cut loop.
 MAX_COMBINATIONS = 4096
-#: Up to this many, forbidden combinations are generalised into shorter no-goods.
-MAX_REDUCE = 1024
 #: Cap on the simple paths of a ``from:`` coincidence group (as the checker's).
 MAX_PATHS = 10_000
 #: Groups with more paths than this, or more combinations than ``MAX_COMBINATIONS``,
@@ -45,12 +50,6 @@ MAX_PATHS = 10_000
 PAIRWISE_PATHS = 2
 #: Above this many delay combinations on one path, a group is left to the cut loop.
 MAX_PATH_COMBINATIONS = 20_000
-
-#: A path's latency at each steady consumer instance, indexed by the consumer
-#: instance number ``k`` (instant ``offset + k * period``) modulo the path's
-#: window in consumer periods. Two paths with equal profiles behave identically.
-Profile = tuple[int, ...]
-
 
 # --- exact hop behaviour ------------------------------------------------------
 
@@ -108,59 +107,63 @@ def candidate_timesteps(
     return tuple(sorted(closure)), tuple(sorted(closure | set(fixed)))
 
 
+#: A hop's state: its delay (0, or the producer processor's timestep), and under
+#: ``exchange: common-steps`` across processors whose timesteps are not harmonic,
+#: ``(delay, L)`` with ``L`` the lcm of both timesteps (``semantics/readrule.py``).
+HopState = int | tuple[int, int]
+
+
 def delay_domain(
-    sla: Sla, df: Dataflow, candidates: Sequence[int], phases: bool = False
-) -> tuple[int, ...]:
-    """The delays ``df`` can have: 0 (same processor, before), each feasible producer timestep."""
+    sla: Sla,
+    df: Dataflow,
+    candidates: Sequence[int],
+    phases: bool = False,
+    exchange: str = "every-step",
+) -> tuple[HopState, ...]:
+    """The states ``df`` can have: 0 (same processor, before), each feasible producer timestep,
+    and under common-step exchange each non-harmonic pair of producer and consumer timesteps."""
     g = model_grain(sla, df.producer, phases)
     remote = tuple(t for t in candidates if g % t == 0)
-    return ((0,) if df.producer != df.consumer else ()) + remote
+    out: tuple[HopState, ...] = ((0,) if df.producer != df.consumer else ()) + remote
+    if exchange == "common-steps" and df.producer != df.consumer:
+        gc = model_grain(sla, df.consumer, phases)
+        out += tuple(
+            sorted(
+                {
+                    (t, lcm(t, c))
+                    for t in remote
+                    for c in candidates
+                    if gc % c == 0 and lcm(t, c) not in (t, c)
+                }
+            )
+        )
+    return out
 
 
-def _chain(sla: Sla, path: Path, delays: Mapping[Dataflow, int]) -> Chain:
-    # The checker's own chain, fed hop delays instead of a placement: the
+def state_of(delay: int, exchange: int) -> HopState:
+    """A read rule's hop state (see ``HopState``)."""
+    return (delay, exchange) if exchange else delay
+
+
+def _chain(sla: Sla, path: Path, delays: Mapping[Dataflow, HopState]) -> Chain:
+    # The checker's own chain, fed hop states instead of a placement: the
     # allocator can never be stricter (or looser) than the checker it answers to.
-    return Chain.with_delays(sla, path, [delays[h] for h in path.hops])
+    states = [delays[h] for h in path.hops]
+    return Chain.with_delays(
+        sla,
+        path,
+        [s if isinstance(s, int) else s[0] for s in states],
+        [0 if isinstance(s, int) else s[1] for s in states],
+    )
 
 
 def holds(
-    sla: Sla, constraint: Constraint, paths: Sequence[Path], delays: Mapping[Dataflow, int]
+    sla: Sla, constraint: Constraint, paths: Sequence[Path], delays: Mapping[Dataflow, HopState]
 ) -> bool:
     """Whether ``constraint`` holds when its hops have ``delays`` (the checker's semantics)."""
     if isinstance(constraint, LatencyConstraint):
         return chains_hold(sla, constraint, [_chain(sla, constraint.path, delays)])
     return chains_hold(sla, constraint, [_chain(sla, p, delays) for p in paths])
-
-
-def chains_hold(sla: Sla, constraint: Constraint, chains: Sequence[Chain]) -> bool:
-    """Whether ``constraint`` holds on the chains of its paths (one for a latency constraint).
-
-    The checker's semantics, instance by instance over one steady-state window;
-    the chains carry the read rules (of hop delays, or of a master's SEA).
-    """
-    if isinstance(constraint, LatencyConstraint):
-        ch = chains[0]
-        instants = ch.instants(ch.steady_from, ch.window // ch.consumer_period)
-        bounds = (constraint.min, constraint.max)
-        return scan(instants, ch.latency, bounds, stop_at_violation=True).violations == 0
-    if not chains:
-        return True
-    cons = sla.model(constraint.consumer)
-    count = group_window(chains, cons.period) // cons.period
-    start = max(ch.steady_from for ch in chains)
-    instants = consumer_instants(cons.offset, cons.period, start, count)
-    spread = functools.partial(group_spread, chains)
-    bounds = (None, constraint.tolerance)
-    return scan(instants, spread, bounds, stop_at_violation=True).violations == 0
-
-
-def chain_profile(ch: Chain) -> Profile:
-    """The latency profile of a chain (see ``Profile``)."""
-    n = ch.window // ch.consumer_period
-    lat = [0] * n
-    for t in ch.instants(ch.steady_from, n):
-        lat[((t - ch.consumer_offset) // ch.consumer_period) % n] = ch.latency(t)
-    return tuple(lat)
 
 
 def constraint_paths(sla: Sla, c: Constraint) -> tuple[Path, ...]:
@@ -178,65 +181,12 @@ def constraint_hops(paths: Sequence[Path]) -> tuple[Dataflow, ...]:
     return tuple(seen)
 
 
-#: A partial assignment of delays to hops: ``((dataflow, delay), ...)``.
-NoGood = tuple[tuple[Dataflow, int], ...]
+#: A partial assignment of states to hops: ``((dataflow, state), ...)``.
+NoGood = tuple[tuple[Dataflow, HopState], ...]
 
-#: What an assignment assigns to: hops (their delays) for the allocator, simulators
-#: (their steps) for the step-size search.
-K = TypeVar("K", bound=Hashable)
-
-
-def path_profile(sla: Sla, path: Path, delays: Mapping[Dataflow, int]) -> Profile:
+def path_profile(sla: Sla, path: Path, delays: Mapping[Dataflow, HopState]) -> Profile:
     """The latency profile of ``path`` when its hops have ``delays`` (see ``Profile``)."""
     return chain_profile(_chain(sla, path, delays))
-
-
-def profiles_coincide(a: Profile, b: Profile, tolerance: int) -> bool:
-    """Whether two paths with these profiles are within ``tolerance`` at every steady instance.
-
-    Origins differ by the latencies' difference; both profiles are periodic in
-    the consumer instance number, so one common period covers every instance.
-    """
-    na, nb = len(a), len(b)
-    return all(abs(a[k % na] - b[k % nb]) <= tolerance for k in range(lcm(na, nb)))
-
-
-@dataclass(frozen=True, slots=True)
-class PathCode(Generic[K]):
-    """One path of a pairwise-encoded group: which choices (delays, steps) give which profile."""
-
-    path: Path
-    #: What the choices are made for: the path's hops, or its simulators whose step may change.
-    hops: tuple[K, ...]
-    #: Distinct profiles of the path over all its choice combinations.
-    profiles: tuple[Profile, ...]
-    #: ``(partial assignment, profile index)``: every completion has that profile.
-    implications: tuple[tuple[tuple[tuple[K, int], ...], int], ...]
-
-
-@dataclass(frozen=True, slots=True)
-class PairwiseEncoding(Generic[K]):
-    """A coincidence group as its pairs of paths (exact; ``docs/allocation.md``)."""
-
-    paths: tuple[PathCode[K], ...]
-    #: ``(i, q, j, profiles of path j within tolerance of profile q of path i)``,
-    #: only where that is not every profile of ``j``.
-    support: tuple[tuple[int, int, int, tuple[int, ...]], ...]
-
-    def profile_index(self, i: int, delays: Mapping[K, int]) -> int:
-        """The profile path ``i`` has when its hops have ``delays`` (as the MILP forces it)."""
-        for partial, q in self.paths[i].implications:
-            if all(delays[h] == d for h, d in partial):
-                return q
-        raise ValueError(f"delays outside the domains of path {i}")
-
-    def violated_pair(self, delays: Mapping[K, int]) -> tuple[int, int] | None:
-        """A pair of paths the MILP rows forbid under ``delays``, or None if they allow them."""
-        q = [self.profile_index(i, delays) for i in range(len(self.paths))]
-        for i, qi, j, ok in self.support:
-            if q[i] == qi and q[j] not in ok:
-                return i, j
-        return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -252,38 +202,7 @@ class ConstraintEncoding:
     #: Forbidden partial delay assignments (an empty one: the constraint never holds).
     nogoods: tuple[NoGood, ...] = ()
     #: Groups encoded through their pairs of paths instead of ``nogoods``.
-    pairwise: PairwiseEncoding[Dataflow] | None = None
-
-
-def implications(
-    hops: Sequence[K],
-    profile_of: Mapping[tuple[int, ...], int],
-) -> tuple[tuple[tuple[tuple[K, int], ...], int], ...]:
-    """Shortest prefixes (in the better of two hop orders) that fix the profile."""
-
-    def split(order: Sequence[int]) -> list[tuple[tuple[tuple[K, int], ...], int]]:
-        out: list[tuple[tuple[tuple[K, int], ...], int]] = []
-        # Depth-first over a prefix tree of the hops in ``order``.
-        stack: list[tuple[int, list[tuple[int, ...]]]] = [(0, list(profile_of))]
-        while stack:
-            depth, combos = stack.pop()
-            seen = {profile_of[k] for k in combos}
-            if len(seen) == 1:
-                k = combos[0]
-                fixed = tuple((hops[i], k[i]) for i in order[:depth])
-                out.append((fixed, seen.pop()))
-                continue
-            i = order[depth]
-            branches: dict[int, list[tuple[int, ...]]] = {}
-            for k in combos:
-                branches.setdefault(k[i], []).append(k)
-            stack.extend((depth + 1, b) for b in branches.values())
-        return out
-
-    n = len(hops)
-    forward = split(range(n))
-    backward = split(range(n - 1, -1, -1))
-    return tuple(forward if len(forward) <= len(backward) else backward)
+    pairwise: PairwiseEncoding[Dataflow, HopState] | None = None
 
 
 def encode_pairwise(
@@ -291,64 +210,32 @@ def encode_pairwise(
     c: CoincidenceConstraint,
     paths: Sequence[Path],
     candidates: Sequence[int],
+    *,
     phases: bool = False,
-) -> PairwiseEncoding[Dataflow] | None:
+    exchange: str = "every-step",
+) -> PairwiseEncoding[Dataflow, HopState] | None:
     """The group as pairs of paths, or None when one path has too many delay combinations.
 
     ``max - min <= tol`` over the group iff every pair is within ``tol``, and a
     pair's verdict depends only on the two paths' profiles (the read rule makes
     each path's latency periodic once it is steady; ``docs/allocation.md``).
     """
-    codes: list[PathCode[Dataflow]] = []
+    codes: list[PathCode[Dataflow, HopState]] = []
     for p in paths:
         hops = constraint_hops((p,))
-        domains = [delay_domain(sla, h, candidates, phases) for h in hops]
+        domains = [delay_domain(sla, h, candidates, phases, exchange) for h in hops]
         count = 1
         for d in domains:
             count *= len(d)
         if count > MAX_PATH_COMBINATIONS:
             return None
         index: dict[Profile, int] = {}
-        profile_of: dict[tuple[int, ...], int] = {}
+        profile_of: dict[tuple[HopState, ...], int] = {}
         for combo in itertools.product(*domains):
             prof = path_profile(sla, p, dict(zip(hops, combo, strict=True)))
             profile_of[combo] = index.setdefault(prof, len(index))
         codes.append(PathCode(p, hops, tuple(index), implications(hops, profile_of)))
     return PairwiseEncoding(tuple(codes), pair_support(codes, c.tolerance))
-
-
-def pair_support(
-    codes: Sequence[PathCode[K]], tolerance: int
-) -> tuple[tuple[int, int, int, tuple[int, ...]], ...]:
-    """Every pair's support rows (see ``PairwiseEncoding.support``)."""
-    support: list[tuple[int, int, int, tuple[int, ...]]] = []
-    for i, j in itertools.permutations(range(len(codes)), 2):
-        compat = compatible(codes[i].profiles, codes[j].profiles, tolerance)
-        every = len(codes[j].profiles)
-        support.extend((i, q, j, ok) for q, ok in enumerate(compat) if len(ok) < every)
-    return tuple(support)
-
-
-def compatible(
-    a: Sequence[Profile], b: Sequence[Profile], tolerance: int
-) -> list[tuple[int, ...]]:
-    """For each profile of ``a``, the indices of the profiles of ``b`` within ``tolerance``."""
-    # numpy comes with the allocator's solver extra, not with the checker.
-    np = require("numpy", purpose="the allocator", extra="allocate")
-
-    na, nb = len(a[0]), len(b[0])
-    span = lcm(na, nb)
-    ka = np.arange(span) % na
-    kb = np.arange(span) % nb
-    big_a = np.asarray(a, dtype=np.int64)[:, ka]
-    big_b = np.asarray(b, dtype=np.int64)[:, kb]
-    out: list[tuple[int, ...]] = []
-    chunk = max(1, 2_000_000 // max(1, len(b) * span))
-    for start in range(0, len(a), chunk):
-        block = big_a[start : start + chunk]
-        ok = (np.abs(block[:, None, :] - big_b[None, :, :]) <= tolerance).all(axis=2)
-        out.extend(tuple(int(v) for v in np.flatnonzero(row)) for row in ok)
-    return out
 
 
 def encode_constraint(
@@ -358,6 +245,7 @@ def encode_constraint(
     *,
     max_combinations: int = MAX_COMBINATIONS,
     phases: bool = False,
+    exchange: str = "every-step",
 ) -> ConstraintEncoding:
     """Evaluate ``c`` on every combination of its hops' delays; keep the forbidden ones.
 
@@ -369,7 +257,7 @@ def encode_constraint(
     """
     paths = constraint_paths(sla, c)
     hops = constraint_hops(paths)
-    domains = [delay_domain(sla, h, candidates, phases) for h in hops]
+    domains = [delay_domain(sla, h, candidates, phases, exchange) for h in hops]
     count = 1
     for d in domains:
         count *= len(d)
@@ -378,58 +266,17 @@ def encode_constraint(
     ):
         if len(paths) < 2:
             return ConstraintEncoding(c, paths, hops, True, count)
-        pw = encode_pairwise(sla, c, paths, candidates, phases)
+        pw = encode_pairwise(sla, c, paths, candidates, phases=phases, exchange=exchange)
         if pw is not None:
             return ConstraintEncoding(c, paths, hops, True, count, pairwise=pw)
     if count > max_combinations:
         return ConstraintEncoding(c, paths, hops, exact=False, combinations=count)
-    verdict: dict[tuple[int, ...], bool] = {}
+    verdict: dict[tuple[HopState, ...], bool] = {}
     for combo in itertools.product(*domains):
         verdict[combo] = holds(sla, c, paths, dict(zip(hops, combo, strict=True)))
     return ConstraintEncoding(c, paths, hops, True, count, generalise(hops, domains, verdict))
 
 
-def generalise(
-    keys: Sequence[K],
-    domains: Sequence[tuple[int, ...]],
-    verdict: Mapping[tuple[int, ...], bool],
-) -> tuple[tuple[tuple[K, int], ...], ...]:
-    """The forbidden combinations of ``verdict`` as no-goods, generalised greedily.
-
-    A key is dropped from a no-good when every value it can take is forbidden
-    with the others fixed, which keeps each row as strong as is valid; above
-    ``MAX_REDUCE`` combinations they are kept as they are.
-    """
-    forbidden = [k for k, ok in verdict.items() if not ok]
-    if len(verdict) > MAX_REDUCE:
-        return tuple(tuple(zip(keys, k, strict=True)) for k in forbidden)
-    patterns: list[tuple[int | None, ...]] = []
-
-    def covered(k: tuple[int, ...]) -> bool:
-        return any(
-            all(p is None or p == v for p, v in zip(pat, k, strict=True)) for pat in patterns
-        )
-
-    def all_forbidden(pat: tuple[int | None, ...]) -> bool:
-        free = [domains[i] if v is None else (v,) for i, v in enumerate(pat)]
-        return not any(verdict[k] for k in itertools.product(*free))
-
-    for k in forbidden:
-        if covered(k):
-            continue
-        pat: list[int | None] = list(k)
-        for i in range(len(pat)):
-            trial = list(pat)
-            trial[i] = None
-            if all_forbidden(tuple(trial)):
-                pat = trial
-        patterns.append(tuple(pat))
-    return tuple(
-        tuple((h, v) for h, v in zip(keys, pat, strict=True) if v is not None) for pat in patterns
-    )
-
-
 def model_load(sla: Sla, name: str) -> float:
     m = sla.model(name)
     return (m.cost or 0.0) / m.period
-

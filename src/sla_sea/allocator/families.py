@@ -11,10 +11,12 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from math import lcm
 
 from sla_sea.allocator.config import AllocationOptions
-from sla_sea.allocator.encoding import K, PairwiseEncoding, delay_domain
+from sla_sea.allocator.encoding import HopState, delay_domain
 from sla_sea.allocator.milp import Milp
+from sla_sea.allocator.nogoods import K, PairwiseEncoding, V
 from sla_sea.model import Dataflow, Sla
 
 Pair = tuple[str, str]
@@ -44,7 +46,7 @@ class Rows:
     s: dict[tuple[Pair, str], int] = field(default_factory=dict)
     same: dict[Pair, dict[int, float]] = field(default_factory=dict)
     order: dict[Pair, int] = field(default_factory=dict)
-    indicator: dict[tuple[Dataflow, int], dict[int, float]] = field(default_factory=dict)
+    indicator: dict[tuple[Dataflow, HopState], dict[int, float]] = field(default_factory=dict)
 
     @property
     def models(self) -> tuple[str, ...]:
@@ -234,7 +236,7 @@ def same_var(b: Rows, k: Pair, p: str, exact: bool) -> int:
 
 
 def add_same(b: Rows, same_pairs: Mapping[Pair, bool]) -> None:
-    """"Same processor" sums for the pairs that need one (``True``: exact)."""
+    """ "Same processor" sums for the pairs that need one (``True``: exact)."""
     for k, exact in same_pairs.items():
         b.same[k] = {same_var(b, k, p, exact): 1.0 for p in b.processors}
 
@@ -259,26 +261,54 @@ def add_order(b: Rows, order_pairs: Iterable[Pair]) -> None:
 
 
 def add_delays(b: Rows, relevant: Iterable[Dataflow]) -> None:
-    """One indicator per (dataflow, delay), exactly one per dataflow, tied to placement."""
+    """One indicator per (dataflow, state), exactly one per dataflow, tied to placement.
+
+    Under ``exchange: common-steps`` a remote hop between processors whose
+    timesteps are not harmonic has its own states ``(t, L)``; the consumer's
+    timestep then decides between them (``_exchange_rows``).
+    """
     milp = b.milp
-    producer_ts: dict[str, dict[int, int]] = {}
+    common = b.opts.exchange == "common-steps"
+    timestep_of: dict[str, dict[int, int]] = {}
     for df in relevant:
         a = df.producer
-        if a not in producer_ts:
-            producer_ts[a] = _producer_timestep(b, a)
+        for m in (a, df.consumer) if common else (a,):
+            if m not in timestep_of:
+                timestep_of[m] = _producer_timestep(b, m)
         total: dict[int, float] = {}
         if a != df.consumer:
             bvar = _zero_delay(b, df)
             b.indicator[(df, 0)] = {bvar: 1.0}
             total[bvar] = 1.0
-        for t in delay_domain(b.sla, df, b.cands, b.opts.phases):
-            if t == 0:
+        for state in delay_domain(b.sla, df, b.cands, b.opts.phases, b.opts.exchange):
+            if state == 0:
                 continue
-            w = milp.var(f"d{t}[{df.label}]")
-            b.indicator[(df, t)] = {w: 1.0}
+            t = state if isinstance(state, int) else state[0]
+            w = milp.var(f"d{state}[{df.label}]")
+            b.indicator[(df, state)] = {w: 1.0}
             total[w] = 1.0
-            milp.add({w: 1.0, producer_ts[a][t]: -1.0}, None, 0, f"d{t}<=ts[{df}]")
+            milp.add({w: 1.0, timestep_of[a][t]: -1.0}, None, 0, f"d{state}<=ts[{df}]")
+            if common and a != df.consumer:
+                _exchange_rows(b, df, state, w, timestep_of[df.consumer])
         milp.add(total, 1, 1, f"one_delay[{df}]")
+
+
+def _exchange_rows(
+    b: Rows, df: Dataflow, state: HopState, w: int, consumer_ts: dict[int, int]
+) -> None:
+    """``(t, L)``: remote, and the consumer's timestep makes the lcm ``L``; ``t``: same
+    processor (after), or a consumer timestep harmonic with ``t``."""
+    milp = b.milp
+    same = b.same[pair(b.rank, df.producer, df.consumer)]
+    if isinstance(state, int):
+        harmonic = {v: -1.0 for c, v in consumer_ts.items() if lcm(state, c) in (state, c)}
+        row = {w: 1.0, **{v: -c for v, c in same.items()}, **harmonic}
+        milp.add(row, None, 0, f"d{state}<=same|harmonic[{df}]")
+        return
+    t, big = state
+    making = {v: -1.0 for c, v in consumer_ts.items() if lcm(t, c) == big and big not in (t, c)}
+    milp.add({w: 1.0, **making}, None, 0, f"d{state}<=ts_of[{df.consumer}][{df}]")
+    milp.add({w: 1.0, **same}, None, 1, f"d{state}<=remote[{df}]")
 
 
 def _producer_timestep(b: Rows, a: str) -> dict[int, int]:
@@ -322,7 +352,7 @@ def _zero_delay(b: Rows, df: Dataflow) -> int:
 
 
 def nogood_row(
-    indicator: Mapping[tuple[K, int], Mapping[int, float]], nogood: Iterable[tuple[K, int]]
+    indicator: Mapping[tuple[K, V], Mapping[int, float]], nogood: Iterable[tuple[K, V]]
 ) -> dict[int, float]:
     """The coefficients of ``sum(delta)`` over the choices of ``nogood`` (delays, steps)."""
     coeffs: dict[int, float] = {}
@@ -334,9 +364,9 @@ def nogood_row(
 
 def add_pairwise(
     milp: Milp,
-    indicator: Mapping[tuple[K, int], Mapping[int, float]],
+    indicator: Mapping[tuple[K, V], Mapping[int, float]],
     name: str,
-    pw: PairwiseEncoding[K],
+    pw: PairwiseEncoding[K, V],
 ) -> None:
     """Profile binaries per path, the delays that imply them, and each pair's support rows."""
     y: list[list[int]] = []
@@ -354,4 +384,3 @@ def add_pairwise(
         milp.add(
             {y[i][q]: 1.0, **{y[j][r]: -1.0 for r in ok}}, None, 0, f"pair[{name},{i}={q},{j}]"
         )
-

@@ -93,7 +93,8 @@ class _State:
         for p in self.processors:
             if members[p]:
                 procs.append(rule_processor(self.sla, p, members[p], self.opts.phases))
-        return Sea(self.opts.sea or f"{self.sla.name}-allocated", tuple(procs))
+        name = self.opts.sea or f"{self.sla.name}-allocated"
+        return Sea(name, tuple(procs), exchange=self.opts.exchange)
 
     def proc_loads(self) -> dict[str, float]:
         out = dict.fromkeys(self.processors, 0.0)
@@ -313,6 +314,7 @@ def relabel(sea: Sea, processors: Sequence[str], rank: Mapping[str, int]) -> Sea
             Processor(name, p.order, p.timestep, p.timestep_given, phase=p.phase)
             for name, p in zip(processors, procs, strict=False)
         ),
+        exchange=sea.exchange,
     )
 
 

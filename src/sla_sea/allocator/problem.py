@@ -17,6 +17,7 @@ from sla_sea.allocator import families as fam
 from sla_sea.allocator.config import AllocationOptions, option_problems
 from sla_sea.allocator.encoding import (
     ConstraintEncoding,
+    HopState,
     NoGood,
     candidate_timesteps,
     encode_constraint,
@@ -34,7 +35,6 @@ class AllocationError(Exception):
     """The allocation request is invalid (unknown model, bad pin, ...) or cannot be verified."""
 
 
-
 @dataclass(slots=True)
 class AllocationProblem:
     """The MILP of one allocation request, with the maps needed to decode and cut it."""
@@ -49,7 +49,7 @@ class AllocationProblem:
     #: Unordered model pair (by model order) -> "first before second" binary.
     order: dict[tuple[str, str], int]
     #: ``(dataflow, delay)`` -> the coefficients of its 0/1 indicator.
-    indicator: dict[tuple[Dataflow, int], dict[int, float]]
+    indicator: dict[tuple[Dataflow, HopState], dict[int, float]]
     encodings: tuple[ConstraintEncoding, ...]
     near: Sea | None
     #: How many cut rows have been appended by the verification loop.
@@ -125,7 +125,6 @@ def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str
         raise AllocationError("; ".join(problems))
 
 
-
 def build_problem(
     sla: Sla,
     opts: AllocationOptions,
@@ -167,7 +166,9 @@ def build_problem(
     fam.add_placement(b)
 
     chosen = sla.constraints if constraints is None else tuple(constraints)
-    encodings = tuple(encode_constraint(sla, c, cands, phases=phases) for c in chosen)
+    encodings = tuple(
+        encode_constraint(sla, c, cands, phases=phases, exchange=opts.exchange) for c in chosen
+    )
     relevant: dict[Dataflow, None] = {}
     for enc in encodings:
         for h in enc.hops:
@@ -229,7 +230,8 @@ def decode(problem: AllocationProblem, values: Sequence[float]) -> Sea:
         phase = sla.model(order[0]).offset % ts
         given = ts != rule_ts or p in problem.options.timesteps or phase != 0
         procs.append(Processor(p, tuple(order), ts, timestep_given=given, phase=phase))
-    return Sea(problem.options.sea or f"{sla.name}-allocated", tuple(procs))
+    name = problem.options.sea or f"{sla.name}-allocated"
+    return Sea(name, tuple(procs), exchange=problem.options.exchange)
 
 
 def _topological(

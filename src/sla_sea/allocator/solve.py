@@ -118,11 +118,14 @@ def _repair_options(opts: AllocationOptions, near: Sea) -> AllocationOptions:
     fixed = {p.name: p.timestep for p in near.processors if p.timestep_given}
     # A phased processor's fixed timestep needs phases, or it forbids its own models.
     phased = opts.phases or any(p.phase for p in near.processors)
+    # The mapping's exchange is its platform's (libcosim transfers at common steps).
+    exchange = "common-steps" if near.exchange == "common-steps" else opts.exchange
     return replace(
         opts,
         timesteps={**fixed, **opts.timesteps},
         sea=opts.sea or f"{near.name}-repaired",
         phases=phased,
+        exchange=exchange,
     )
 
 
@@ -334,6 +337,7 @@ def allocate(
     partitioner: str | None = None,
     explain: bool = True,
     phases: bool | None = None,
+    exchange: str | None = None,
 ) -> AllocationResult:
     """Choose a processor and an order for every model so that every constraint holds.
 
@@ -369,6 +373,7 @@ def allocate(
         timesteps=dict(timesteps) if timesteps is not None else None,
         timestep_rule=timestep_rule,
         phases=phases,
+        exchange=exchange,
         time_limit=time_limit,
         mip_gap=mip_gap,
         solver=solver,

@@ -12,11 +12,18 @@ from dataclasses import dataclass, replace
 from typing import Protocol
 
 from sla_sea.allocator.config import AllocationOptions
-from sla_sea.allocator.encoding import ConstraintEncoding, NoGood, constraint_hops, model_load
+from sla_sea.allocator.encoding import (
+    ConstraintEncoding,
+    HopState,
+    NoGood,
+    constraint_hops,
+    model_load,
+    state_of,
+)
 from sla_sea.allocator.repair import distance
 from sla_sea.analysis.checker import check
 from sla_sea.analysis.report import Report
-from sla_sea.model import Sea, Sla
+from sla_sea.model import Dataflow, Sea, Sla
 from sla_sea.semantics.readrule import read_rule
 
 
@@ -59,11 +66,11 @@ def verify(problem: AllocationProblem, sea: Sea) -> Verdict:
         if enc.pairwise is not None:
             # Only the pair that fails needs cutting (the rows should have
             # excluded it already: this is the safety net).
-            delays = {h: read_rule(sla, sea, h).delay for h in hops}
+            delays = {h: _state(sla, sea, h) for h in hops}
             pair = enc.pairwise.violated_pair(delays)
             if pair is not None:
                 hops = constraint_hops(tuple(enc.pairwise.paths[i].path for i in pair))
-        cuts.append((enc.constraint.name, tuple((h, read_rule(sla, sea, h).delay) for h in hops)))
+        cuts.append((enc.constraint.name, tuple((h, _state(sla, sea, h)) for h in hops)))
     checked = {r.constraint.name for r in report.constraints}
     errors = tuple(d.message for d in report.diagnostics if d.code == "E304") + tuple(
         f"constraint `{e.constraint.name}` could not be analysed"
@@ -71,6 +78,11 @@ def verify(problem: AllocationProblem, sea: Sea) -> Verdict:
         if e.constraint.name not in checked
     )
     return Verdict(report, report.ok and not errors, tuple(cuts), errors)
+
+
+def _state(sla: Sla, sea: Sea, hop: Dataflow) -> HopState:
+    rule = read_rule(sla, sea, hop)
+    return state_of(rule.delay, rule.exchange)
 
 
 def traffic(sla: Sla, sea: Sea) -> int:

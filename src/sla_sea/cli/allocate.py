@@ -41,6 +41,19 @@ def _add_count_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_timing_options(p: argparse.ArgumentParser) -> None:
+    """How the processors' clocks are chosen, and how they exchange values."""
+    p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
+    p.add_argument(
+        "--phases", action="store_true", default=None, help="processors may get a phase"
+    )
+    p.add_argument(
+        "--exchange",
+        choices=("every-step", "common-steps"),
+        help="how processors exchange values (common-steps: libcosim's rule; default every-step)",
+    )
+
+
 def add_parser(sub: Any) -> None:
     p: argparse.ArgumentParser = sub.add_parser(
         "allocate",
@@ -93,10 +106,7 @@ def add_parser(sub: Any) -> None:
         metavar="PROCESSOR=TS",
         help="fix a timestep",
     )
-    p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
-    p.add_argument(
-        "--phases", action="store_true", default=None, help="processors may get a phase"
-    )
+    _add_timing_options(p)
     p.add_argument(
         "--time-limit", type=positive_number, metavar="SECONDS", help="solver time budget"
     )
@@ -194,6 +204,7 @@ def _options(args: argparse.Namespace, near: Any, config: Any) -> Any:
         timesteps={**base.timesteps, **timesteps} if timesteps else None,
         timestep_rule=args.timestep_rule,
         phases=args.phases,
+        exchange=args.exchange,
         time_limit=args.time_limit,
         sea=args.sea_name,
         solver=args.solver,

@@ -32,6 +32,7 @@ from sla_sea.loading.files import LoadLimits, is_blank, parse_root, read_file
 from sla_sea.loading.reporter import Reporter, code, point
 from sla_sea.loading.suggest import Suggester
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq, kind_name
+from sla_sea.model import EXCHANGES
 from sla_sea.source import Span
 
 _WHERE: Final = "the options file"
@@ -52,6 +53,7 @@ _CHOICES: Final = {
     "solver": SOLVER_NAMES,
     "partitioner": PARTITIONER_NAMES,
     "sdp_bound": SDP_MODES,
+    "exchange": EXCHANGES,
 }
 #: Quoted words that mean a boolean (`'yes'` is a string, `yes` is true in YAML 1.1).
 _TRUE_FALSE: Final = {
@@ -61,7 +63,7 @@ _TRUE_FALSE: Final = {
 _PROCESSORS_HELP: Final = "write `processors: 3`, or name them: `processors: [lp1, hil]`"
 #: Keys of the model and mapping files: the likely mistake is the file, not the key.
 _OTHER_FILE: Final = dict.fromkeys(
-    ("sla", "models", "time_unit", "dataflows", "constraints", "exchange"),
+    ("sla", "models", "time_unit", "dataflows", "constraints"),
     "this looks like a model or mapping file; `--config` takes the allocation options"
     " (`processors:`, `objective:`, `pinned:`...)",
 )

@@ -110,10 +110,15 @@ class Chain:
         return cls._build(sla, path, tuple(read_rule(sla, sea, h) for h in path.hops))
 
     @classmethod
-    def with_delays(cls, sla: Sla, path: Path, delays: Sequence[int]) -> Chain:
-        """The chain of ``path`` when hop ``i`` has ``delays[i]`` (every-step exchange),
-        before any placement exists."""
-        rules = tuple(hop_rule(sla, h, d) for h, d in zip(path.hops, delays, strict=True))
+    def with_delays(
+        cls, sla: Sla, path: Path, delays: Sequence[int], exchanges: Sequence[int] = ()
+    ) -> Chain:
+        """The chain of ``path`` when hop ``i`` has ``delays[i]`` (and, under common-step
+        exchange, reads at the multiples of ``exchanges[i]``), before any placement exists."""
+        every = exchanges or (0,) * len(path.hops)
+        rules = tuple(
+            hop_rule(sla, h, d, e) for h, d, e in zip(path.hops, delays, every, strict=True)
+        )
         return cls._build(sla, path, rules)
 
     @classmethod

@@ -25,14 +25,16 @@ from sla_sea.allocator.encoding import (
     MAX_COMBINATIONS,
     MAX_PATH_COMBINATIONS,
     PAIRWISE_PATHS,
+    constraint_hops,
+    constraint_paths,
+)
+from sla_sea.allocator.nogoods import (
     PairwiseEncoding,
     PathCode,
     Profile,
     chain_profile,
     chains_hold,
     compatible,
-    constraint_hops,
-    constraint_paths,
     generalise,
     implications,
 )
@@ -56,7 +58,7 @@ class StepEncoding:
     exact: bool
     combinations: int
     nogoods: tuple[StepNoGood, ...] = ()
-    pairwise: PairwiseEncoding[str] | None = None
+    pairwise: PairwiseEncoding[str, int] | None = None
 
 
 def _sub(sla: Sla, paths: Sequence[Path]) -> Sla:
@@ -136,14 +138,14 @@ def encode(space: StepSpace, c: Constraint, *, lazy: bool = False) -> StepEncodi
 
 def encode_pairwise(
     space: StepSpace, c: CoincidenceConstraint, paths: Sequence[Path]
-) -> PairwiseEncoding[str] | None:
+) -> PairwiseEncoding[str, int] | None:
     """The group as pairs of paths, each path's profile keyed by its consumer's step too.
 
     Two profiles are compared only when they index the same consumer instants
     (the same consumer step): a pair holds iff its profiles are within the
     tolerance (``docs/allocation.md``, coincidence groups pair by pair).
     """
-    codes: list[PathCode[str]] = []
+    codes: list[PathCode[str, int]] = []
     step_of: list[list[int]] = []
     for p in paths:
         keys = _keys(space, (p,))
@@ -165,7 +167,7 @@ def encode_pairwise(
 
 
 def _support(
-    codes: Sequence[PathCode[str]], step_of: Sequence[Sequence[int]], tolerance: int
+    codes: Sequence[PathCode[str, int]], step_of: Sequence[Sequence[int]], tolerance: int
 ) -> tuple[tuple[int, int, int, tuple[int, ...]], ...]:
     """Each pair's support rows: profiles of one consumer step and window length compared."""
     support: list[tuple[int, int, int, tuple[int, ...]]] = []
