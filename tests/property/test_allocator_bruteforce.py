@@ -45,11 +45,11 @@ PERIODS = (5, 10, 20, 10, 4, 6)
 
 
 @st.composite
-def small_slas(draw: st.DrawFn) -> Sla:
+def small_slas(draw: st.DrawFn, offsets: bool = True) -> Sla:
     """3-4 models, a few dataflows, latency and coincidence constraints."""
     n = draw(st.integers(3, 4))
     periods = [draw(st.sampled_from(PERIODS)) for _ in range(n)]
-    offsets = [draw(st.sampled_from((0, 0, 0, p // 2))) for p in periods]
+    offsets_ = [draw(st.sampled_from((0, 0, 0, p // 2))) if offsets else 0 for p in periods]
     edges = draw(
         st.lists(
             st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)).filter(lambda e: e[0] != e[1]),
@@ -69,7 +69,7 @@ def small_slas(draw: st.DrawFn) -> Sla:
         Model(
             f"m{i}",
             periods[i],
-            offsets[i],
+            offsets_[i],
             inputs=tuple(Port(p) for p in inputs[i]),
             outputs=(Port("o"),),
             cost=costs[i],
@@ -120,7 +120,7 @@ def _ts(sla: Sla, order: tuple[str, ...]) -> int:
     return default_timestep(tuple(vals))
 
 
-def brute_force(sla: Sla, processors: int) -> list[Sea]:
+def brute_force(sla: Sla, processors: int, exchange: str = "every-step") -> list[Sea]:
     """Every valid SEA on at most ``processors`` processors (gcd-rule timesteps)."""
     names = sla.model_names
     out: list[Sea] = []
@@ -133,6 +133,7 @@ def brute_force(sla: Sla, processors: int) -> list[Sea]:
             sea = Sea(
                 "bf",
                 tuple(Processor(f"lp{i + 1}", o, _ts(sla, o)) for i, o in enumerate(orders)),
+                exchange=exchange,
             )
             if is_valid(sla, sea):
                 out.append(sea)
@@ -163,6 +164,22 @@ class TestAllocatorAgainstBruteForce:
         if result.status == "optimal":
             assert result.cuts == 0
 
+
+    @costly(20)
+    @given(small_slas(), st.sampled_from(("traffic", "balance", "processors")))
+    def test_common_steps_finds_the_brute_force_optimum(self, sla: Sla, objective: str) -> None:
+        """Under libcosim's rule (values cross at common step boundaries) the same laws hold,
+        and the MILP's rows are exact: no proposal needs a cut."""
+        result = _agrees_with_brute_force(sla, objective, exchange="common-steps")
+        assert result.cuts == 0
+
+    @costly(10)
+    @given(small_slas(), st.sampled_from(("traffic", "balance")))
+    def test_common_steps_pairwise_matches_brute_force(self, sla: Sla, objective: str) -> None:
+        """Common-step exchange with every group encoded by pairs of paths."""
+        with mock.patch.object(encoding_module, "PAIRWISE_PATHS", 1):
+            result = _agrees_with_brute_force(sla, objective, exchange="common-steps")
+        assert result.cuts == 0
 
     @costly(10)
     @given(
@@ -207,16 +224,27 @@ class TestAllocatorAgainstBruteForce:
 
 
 def _agrees_with_brute_force(
-    sla: Sla, objective: str, solver: str = "highs", partitioner: str = "auto"
+    sla: Sla,
+    objective: str,
+    solver: str = "highs",
+    partitioner: str = "auto",
+    exchange: str = "every-step",
 ) -> AllocationResult:
-    valid = brute_force(sla, 2)
+    valid = brute_force(sla, 2, exchange)
     result = allocate(
-        sla, 2, objective=objective, explain=False, solver=solver, partitioner=partitioner
+        sla,
+        2,
+        objective=objective,
+        explain=False,
+        solver=solver,
+        partitioner=partitioner,
+        exchange=exchange,
     )
     if not valid:
         assert result.status == "infeasible"
         return result
     assert result.sea is not None, result.message
+    assert result.sea.exchange == exchange
     assert is_valid(sla, result.sea)
     best = min(value(sla, s, objective) for s in valid)
     assert value(sla, result.sea, objective) == pytest.approx(best, rel=1e-3, abs=1e-6)
