@@ -207,6 +207,13 @@ FILES: dict[str, dict[str, str]] = {
         + _ONE_SIM.format(step="0.025")
         + "</OspSystemStructure>\n"
     },
+    "E128": {
+        "OspSystemStructure.xml": _OSP
+        + "<BaseStepSize>0.01</BaseStepSize>\n"
+        + _ONE_SIM.format(step="0.01")
+        + "</OspSystemStructure>\n"
+    },
+    "E129": {"SystemStructure.ssd": _SSD.format(b_type="Real", extra="")},
     "W404": {
         "SystemStructure.ssd": _SSD.format(
             b_type="Real", extra='<ssd:Connector name="v" kind="input"><ssc:Real/></ssd:Connector>'
@@ -225,6 +232,16 @@ TRIGGERS.update(
         "E126": ("sla: x\nstructure: OspSystemStructure.xml\n", None, LoadLimits()),
         "E127": (
             _STRUCT.format(file="OspSystemStructure.xml") + "models: {A: {period: 20}}\n",
+            None,
+            LoadLimits(),
+        ),
+        "E128": (
+            _STRUCT.format(file="OspSystemStructure.xml") + "tune: {A: {min: 25, max: 29}}\n",
+            None,
+            LoadLimits(),
+        ),
+        "E129": (
+            _STRUCT.format(file="SystemStructure.ssd") + "tune: {A: {min: 10, max: 20}}\n",
             None,
             LoadLimits(),
         ),

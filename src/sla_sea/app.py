@@ -62,7 +62,8 @@ def load_inputs(
         file, text = read(model)
         sla = load_sla_text(text, file, limits=limits)
     except LoadError as exc:
-        raise InputError(exc.diagnostics, sources) from None
+        # The configuration a `structure:` imports is quoted too (secondary labels).
+        raise InputError(exc.diagnostics, {**sources, **exc.sources}) from None
     seas: list[Sea] = []
     problems: list[Diagnostic] = []
     for m in mappings:

@@ -36,6 +36,8 @@ CODES: dict[str, str] = {
     "E125": "missing-period",
     "E126": "time-not-representable",
     "E127": "structure-clash",
+    "E128": "empty-step-range",
+    "E129": "untunable-step",
     # E2xx: what the document says, checked against itself and the SLA.
     "E201": "unknown-model",
     "E202": "unknown-port",
