@@ -153,8 +153,11 @@ def _ms(v: float) -> int | None:
     return None if v < 0 else round(v * 1000)
 
 
-def run_libcosim(folder: Path, system: StampSystem, duration: int) -> Reads:
-    """Run ``folder``'s configuration in libcosim for ``duration`` ms; every read it made."""
+def run_libcosim(folder: Path, system: StampSystem, duration: int, base: int = 1) -> Reads:
+    """Run ``folder``'s configuration in libcosim for ``duration`` ms; every read it made.
+
+    ``base``: the configuration's ``BaseStepSize`` in ms (one libcosim step each).
+    """
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -170,7 +173,7 @@ def run_libcosim(folder: Path, system: StampSystem, duration: int) -> Reads:
         n = system.input_count(sim)
         refs[sim] = [by_name["stamp"], *(by_name[f"fwd{k}"] for k in range(n))]
     reads: Reads = {}
-    for _ in range(duration):
+    for _ in range(duration // base):
         ex.step(1)
         for sim, r in refs.items():
             values = obs.last_real_values(index[sim], r)

@@ -61,7 +61,7 @@ def test_every_problem_is_located_at_once(tmp_path: Path) -> None:
     )
     codes = [(code, line) for code, line, _, _ in errors]
     assert codes == [("E201", 5), ("E128", 6), ("E128", 7), ("E104", 8), ("E103", 8)]
-    messages = dict(((c, ln), m) for c, ln, _, m in errors)
+    messages = {(c, ln): m for c, ln, _, m in errors}
     assert "`tune` names `cc`, which is not a simulator of the configuration" in messages["E201", 5]
     assert "is empty: `min` 30 ms is above `max` 10 ms" in messages["E128", 6]
     assert "31..39 ms, holds no step libcosim can run" in messages["E128", 7]
@@ -75,7 +75,7 @@ def test_did_you_mean(tmp_path: Path) -> None:
 
 def test_a_model_of_the_model_file_is_no_simulator(tmp_path: Path) -> None:
     text = HEAD + "models: {logger: {period: 10}}\ntune: {logger: {min: 10, max: 20}}\n"
-    ((code, line, _, message),) = _errors(tmp_path, text)
+    ((code, line, _, _message),) = _errors(tmp_path, text)
     assert (code, line) == ("E201", 5)
     found = _load(tmp_path, text)
     assert isinstance(found, LoadError)

@@ -114,7 +114,10 @@ class TestOspIs:
         assert edit.where.line == 8
 
     def test_a_simulator_at_the_base_step_gets_a_step_size(self, tmp_path: Path) -> None:
-        body = '    <Simulator name="p" source="p.fmu" stepSize="0.02"/>\n    <Simulator name="c" source="c.fmu" />'
+        body = (
+            '    <Simulator name="p" source="p.fmu" stepSize="0.02"/>\n'
+            '    <Simulator name="c" source="c.fmu" />'
+        )
         config = tmp_path / "OspSystemStructure.xml"
         config.write_text(_osp(body))
         write_steps(str(config), {"c": Fraction(1, 20)}, str(tmp_path / "fixed.xml"))
@@ -160,13 +163,19 @@ SSD = """<?xml version="1.0" encoding="UTF-8"?>
   <ssd:System name="top">
     <ssd:Elements>
       <ssd:Component name="p" source="resources/p.fmu">
-        <ssd:Connectors><ssd:Connector name="t" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors>
+        <ssd:Connectors>
+          <ssd:Connector name="t" kind="output"><ssc:Real/></ssd:Connector>
+        </ssd:Connectors>
         <ssd:Annotations>
-          <ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="0.02"/></ssc:Annotation>
+          <ssc:Annotation type="com.opensimulationplatform">
+            <osp:StepSizeHint value="0.02"/>
+          </ssc:Annotation>
         </ssd:Annotations>
       </ssd:Component>
       <ssd:Component name="c" source="resources/c.fmu">
-        <ssd:Connectors><ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+        <ssd:Connectors>
+          <ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector>
+        </ssd:Connectors>
         <ssd:Annotations>
           <ssc:Annotation type="com.opensimulationplatform">
             <!-- chosen by hand -->
