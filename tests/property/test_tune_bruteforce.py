@@ -40,6 +40,7 @@ from tests.property.budget import costly
 pytest.importorskip("cvxpy")
 
 from sla_sea.allocator.tune import encode as encode_module
+from sla_sea.allocator.tune import search as search_module
 from sla_sea.allocator.tune import tune_steps
 
 pytestmark = pytest.mark.property
@@ -161,9 +162,9 @@ def _changes(sla: Sla, steps: Mapping[str, int]) -> int:
     return sum(1 for m, s in steps.items() if sla.model(m).period != s)
 
 
-def _agrees(sla: Sla, ranges: dict[str, tuple[int, ...]]) -> None:
+def _agrees(sla: Sla, ranges: dict[str, tuple[int, ...]], time_limit: float | None = None) -> None:
     valid = [a for a in _assignments(ranges) if _holds(sla, a, sla.constraints)]
-    result = tune_steps(sla, ranges)
+    result = tune_steps(sla, ranges, time_limit=time_limit)
     if not valid:
         assert result.status == "infeasible", result
         conflict = tuple(c for c in sla.constraints if c.name in result.conflict)
@@ -208,3 +209,13 @@ class TestTuneAgainstBruteForce:
             mock.patch.object(encode_module, "MAX_PATH_COMBINATIONS", 0),
         ):
             _agrees(*system)
+
+    @costly(15)
+    @given(systems())
+    def test_encoding_on_failure_agrees(
+        self, system: tuple[Sla, dict[str, tuple[int, ...]]]
+    ) -> None:
+        """With no time to encode up front, each constraint is encoded whole when it first
+        fails (as on a large system under a time limit): the same answers."""
+        with mock.patch.object(search_module, "ENCODE_SHARE", 0.0):
+            _agrees(*system, time_limit=600.0)

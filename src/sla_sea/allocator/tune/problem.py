@@ -29,6 +29,7 @@ from fractions import Fraction
 from math import lcm
 
 from sla_sea.allocator import families as fam
+from sla_sea.allocator.encoding import MAX_COMBINATIONS
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.tune.encode import StepEncoding, StepNoGood, encode
 from sla_sea.allocator.tune.space import StepSpace
@@ -101,15 +102,25 @@ class TuneProblem:
         report = check(_restricted(sla, chosen), sea, options=CheckOptions(verify_help=False))
         verdicts = {r.constraint.name: r.ok for r in report.constraints}
         cuts: list[tuple[str, StepNoGood]] = []
-        for enc in self.encodings:
+        encodings = list(self.encodings)
+        for i, enc in enumerate(encodings):
             if verdicts.get(enc.constraint.name, False):
                 continue
+            name = enc.constraint.name
+            if not enc.exact and enc.combinations <= MAX_COMBINATIONS:
+                # Left out for time: now that it fails, encode it whole (every no-good).
+                full = encode(self.space, enc.constraint)
+                if full.exact and full.pairwise is None:
+                    encodings[i] = full
+                    cuts.extend((name, ng) for ng in full.nogoods)
+                    continue
             keys = enc.keys
             if enc.pairwise is not None:
                 pair = enc.pairwise.violated_pair(steps)
                 if pair is not None:
-                    keys = tuple(dict.fromkeys(k for i in pair for k in enc.pairwise.paths[i].hops))
-            cuts.append((enc.constraint.name, tuple((k, steps[k]) for k in keys)))
+                    keys = tuple(dict.fromkeys(k for j in pair for k in enc.pairwise.paths[j].hops))
+            cuts.append((name, tuple((k, steps[k]) for k in keys)))
+        self.encodings = tuple(encodings)
         ok = not cuts and all(verdicts.get(n, False) for n in chosen)
         return StepVerdict(report, ok, tuple(cuts))
 
