@@ -130,7 +130,7 @@ def _constrained(sla: Sla, rng: random.Random, ref: dict[str, int]) -> Sla:
 
 def run(sizes: Sequence[int], choices: int, seeds: Sequence[int], time_limit: float) -> None:
     print(
-        "| simulators | choices | seed | constraints | variables | rows | encode s | search s"
+        "| simulators | choices | seed | constraints | variables | rows | encode s | total s"
         " | status | cost | bound | gap | changed | checker |"
     )
     print("|" + " --- |" * 14)

@@ -39,8 +39,9 @@ def exchange_warnings(sla: Sla, sea: Sea) -> list[Diagnostic]:
                 f" than with exchange at every step ({every.latency_min}..{every.latency_max})",
                 Severity.WARNING,
                 Label(df.span, "non-harmonic connection") if df.span else None,
-                help="make one step size divide the other, or accept the extra age in the"
-                " constraints",
+                help="make one step size divide the other (`sla allocate --tune-steps` chooses"
+                " them, within the model file's `tune:` ranges), or accept the extra age in"
+                " the constraints",
             )
         )
     return found
