@@ -171,3 +171,85 @@ class TestTies:
             tune_steps(sla, {"c": (0,)})
         with pytest.raises(TuneError, match="unknown master"):
             tune_steps(sla, master="ecos")
+
+
+SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription name="s" version="1.0"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">
+  <ssd:System name="top">
+    <ssd:Elements>
+{components}
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="p" startConnector="t" endElement="c" endConnector="in1"/>
+      <ssd:Connection startElement="q" startConnector="t" endElement="c" endConnector="in2"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment>
+    <ssd:Annotations>
+      <ssc:Annotation type="com.opensimulationplatform">
+        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>
+"""
+COMPONENT = """      <ssd:Component name="{name}" source="resources/{name}.fmu">
+        <ssd:Connectors>
+{ports}
+        </ssd:Connectors>
+        <ssd:Annotations>
+          <ssc:Annotation type="com.opensimulationplatform">
+            <osp:StepSizeHint value="{step}"/>
+          </ssc:Annotation>
+        </ssd:Annotations>
+      </ssd:Component>"""
+
+
+def _port(name: str, kind: str) -> str:
+    return f'          <ssd:Connector name="{name}" kind="{kind}"><ssc:Real/></ssd:Connector>'
+
+
+def test_an_ssp_archive_gets_the_step_size_hint(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The same example as an SSP archive: only `c`'s hint changes, in a new archive."""
+    import zipfile
+
+    components = "\n".join(
+        [
+            COMPONENT.format(name="p", step="0.02", ports=_port("t", "output")),
+            COMPONENT.format(name="q", step="0.03", ports=_port("t", "output")),
+            COMPONENT.format(
+                name="c", step="0.05", ports=_port("in1", "input") + "\n" + _port("in2", "input")
+            ),
+        ]
+    )
+    ssd = SSD.format(components=components)
+    with zipfile.ZipFile(tmp_path / "system.ssp", "w") as zf:
+        zf.writestr("SystemStructure.ssd", ssd)
+        zf.writestr("resources/readme.txt", "the FMUs go here")
+    text = (EXAMPLE / "model.yaml").read_text().replace("OspSystemStructure.xml", "system.ssp")
+    (tmp_path / "model.yaml").write_text(text)
+    code, _, err = _run(
+        [
+            "allocate",
+            str(tmp_path / "model.yaml"),
+            "--tune-steps",
+            "-o",
+            str(tmp_path / "mapping.yaml"),
+            "--config-out",
+            str(tmp_path / "fixed.ssp"),
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    assert "c: 50 ms -> 60 ms" in err
+    with zipfile.ZipFile(tmp_path / "fixed.ssp") as zf:
+        assert zf.namelist() == ["SystemStructure.ssd", "resources/readme.txt"]
+        assert zf.read("SystemStructure.ssd").decode() == ssd.replace(
+            'value="0.05"', 'value="0.06"'
+        )
+        assert zf.read("resources/readme.txt") == b"the FMUs go here"

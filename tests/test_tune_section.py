@@ -113,3 +113,10 @@ def test_wrong_shapes(tmp_path: Path, bad: str) -> None:
     ((code, line, _, _message),) = _errors(tmp_path, HEAD + bad + "\n")
     assert line == 4
     assert code in ("E104", "E106")
+
+
+def test_a_huge_range_is_refused_before_it_is_enumerated(tmp_path: Path) -> None:
+    text = HEAD + "tune: {c: {min: 10, max: 9223372036854775807}}\n"
+    ((code, line, _, message),) = _errors(tmp_path, text)
+    assert (code, line) == ("E128", 4)
+    assert "holds more than 1000 steps of 10 ms" in message

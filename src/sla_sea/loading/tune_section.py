@@ -25,6 +25,9 @@ from sla_sea.semantics.masters import LIBCOSIM, Master
 from sla_sea.source import Span
 
 EXAMPLE = "tune: {c: {min: 20, max: 60}}"
+#: Most steps one range may allow (each is a variable of the search; a hostile range
+#: of 2**63 ticks would otherwise be enumerated).
+MAX_STEPS = 1000
 
 
 def base_grid(structure: Structure, unit: str) -> int:
@@ -83,7 +86,9 @@ class _TuneReader:
             found = self._range(key, value, imported.models, structure)
             if found is not None:
                 ranges.append(found)
-        return Tuning(tuple(ranges), self.master.name, self.grid, structure.file)
+        # Inside an archive the structure is named `system.ssp!SystemStructure.ssd`.
+        configuration = structure.file.removesuffix("!SystemStructure.ssd")
+        return Tuning(tuple(ranges), self.master.name, self.grid, configuration)
 
     def _range(
         self, key: YNode, value: YNode, models: dict[str, Model], structure: Structure
@@ -127,6 +132,16 @@ class _TuneReader:
                 body.span,
                 "min > max",
                 help="swap them, or write the range the step may take",
+            )
+            return None
+        if (high - low) // grid >= MAX_STEPS:
+            self.report.error(
+                "E128",
+                f"{where}, {low}..{high} {unit}, holds more than {MAX_STEPS} steps of"
+                f" {grid} {unit}: the search takes at most {MAX_STEPS} per simulator",
+                body.span,
+                "too many steps",
+                help="narrow the range to the steps worth trying",
             )
             return None
         steps = master.allowed(low, high, grid)

@@ -128,7 +128,11 @@ def tune_steps(
         progress.update("encoding the constraints")
     until = None if deadline is None else start + ENCODE_SHARE * (deadline - start)
     problem = build(space, encode_until=until)
-    loop = SearchLoop(problem, deadline, _mip_gap(problem), solver, progress=progress)
+    # The loop's live line would set the MILP's bound (scaled costs, tie-break terms)
+    # beside the cost: the phases are reported here instead.
+    loop = SearchLoop(problem, deadline, _mip_gap(problem), solver)
+    if progress is not None:
+        progress.update("searching the steps")
     if before.ok and all(now[m] in space.choices[m] for m in space.names):
         # The current steps hold and are allowed: the answer to beat, and a start for HiGHS.
         loop.best = Best(problem.adopt(now), before, objective_of(problem, now))
@@ -226,6 +230,8 @@ def _result(  # noqa: PLR0917 - the run's pieces, handed over once
 def _note(loop: SearchLoop[TuneProblem]) -> str:
     if loop.interrupted:
         return "interrupted; best verified steps so far"
+    if loop.solver == "cpsat":
+        return "OR-Tools CP-SAT proves no optimum here; verified steps, least cost not proven"
     last = loop.last
     if last is not None and last.status == "error":
         return f"solver failure: {last.message or 'error'}; best verified steps so far"
