@@ -253,3 +253,12 @@ def test_an_ssp_archive_gets_the_step_size_hint(
             'value="0.05"', 'value="0.06"'
         )
         assert zf.read("resources/readme.txt") == b"the FMUs go here"
+
+
+def test_without_a_tune_section(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    model = tmp_path / "model.yaml"
+    model.write_text("sla: x\ntime_unit: ms\nmodels: {a: {period: 10}}\n")
+    code, out, err = _run(["allocate", str(model), "--tune-steps"], capsys)
+    assert code == 2
+    assert out == ""
+    assert "has no `tune:` section" in err

@@ -77,6 +77,7 @@ _HOMES: dict[str, str] = {
     "Timeline": "sla_sea.pictures.timeline",
     "predict": "sla_sea.pictures.timeline",
     "allocate": "sla_sea.allocator",
+    "tune_steps": "sla_sea.allocator.tune",
     "simulate": "sla_sea.engines.inprocess",
     "report_html": "sla_sea.render.html",
     "plot_timeline": "sla_sea.pictures.plot",
@@ -113,6 +114,7 @@ __all__ = [
     "predict",
     "report_html",
     "simulate",
+    "tune_steps",
 ]
 
 
