@@ -29,6 +29,7 @@ from sla_sea.allocator.tune import space_of, tune_steps
 from sla_sea.allocator.tune.problem import build
 from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.analysis.coincidence import CoincidenceResult
+from sla_sea.masters.steps import rule
 from sla_sea.model import (
     CoincidenceConstraint,
     Constraint,
@@ -39,7 +40,9 @@ from sla_sea.model import (
     Port,
     Sla,
 )
-from sla_sea.semantics.masters import LIBCOSIM
+
+#: libcosim's rule on a base step of one tick (the SLAs here have no configuration).
+LIBCOSIM = rule("libcosim", "ms")
 
 BASE = 10
 #: Reference step multipliers (of the base step): mixed rates, harmonic and not.

@@ -128,4 +128,4 @@ def test_cli_option_and_written_mapping(tmp_path: Path, capsys: pytest.CaptureFi
     assert check(sla, sea).ok
     code = main(["allocate", str(model), "-n", "2", "--exchange", "common-steps"])
     assert code == 1
-    assert "`fresh` cannot hold" in capsys.readouterr().out
+    assert "`fresh` cannot hold" in capsys.readouterr().err

@@ -67,6 +67,37 @@ class TestExitCodes:
         code, out, _ = run(capsys, MODEL, P2, str(bad))
         assert (code, out.splitlines()[-1]) == (2, f"ERROR: {bad}: 1 input error")
 
+    def test_a_broken_model_is_named_first(
+        self, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
+    ) -> None:
+        """The summary names the model file and says the mappings were not checked."""
+        typo = tmp_path / "typo.yaml"
+        typo.write_text((ROOT / MODEL).read_text().replace("  - A.t -> C.a", "  - Aa.t -> C.a"))
+        code, out, _ = run(capsys, str(typo), P1)
+        assert (code, out.splitlines()[-1]) == (
+            2,
+            f"ERROR: {typo}: 1 input error in the model file; {P1} not checked",
+        )
+        code, out, _ = run(capsys, str(typo), P1, P2, "-q")
+        assert (code, out) == (
+            2,
+            f"ERROR: {typo}: 1 input error in the model file; 2 mappings not checked: {P1}, {P2}\n",
+        )
+
+    @pytest.mark.parametrize("fmt", ["html", "json", "junit", "sarif", "github", "text"])
+    def test_output_file_and_input_errors(
+        self, fmt: str, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
+    ) -> None:
+        """`--format html -o r.html` (any format): the located errors on stderr too."""
+        typo = tmp_path / "typo.yaml"
+        typo.write_text((ROOT / MODEL).read_text().replace("  - A.t -> C.a", "  - Aa.t -> C.a"))
+        code, out, err = run(capsys, str(typo), P1, "--format", fmt, "-o", str(tmp_path / "r"))
+        assert (code, out) == (2, "")
+        assert err.startswith("error[E201]: unknown model `Aa` in dataflow `Aa.t -> C.a`\n")
+        assert f"  --> {typo}:14:5\n" in err
+        assert "= help: did you mean `A`?" in err
+        assert err.endswith(f"ERROR: {typo}: 1 input error in the model file; {P1} not checked\n")
+
     def test_strict_fails_on_warnings(
         self, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
     ) -> None:
@@ -88,13 +119,45 @@ class TestOutput:
         """--quiet drops the explanations and keeps one summary line per mapping."""
         assert run(capsys, MODEL, P1, P2, "--quiet")[:2] == (1, f"{SUMMARY1}\n{SUMMARY2}\n")
 
+    def test_quiet_text_does_not_verify_moves_it_never_prints(
+        self, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    ) -> None:
+        """`-q` text shows verdicts only: no violation is explained, no `help:` move is
+        re-checked, and the summaries and exit code are those of the full run; `-q -o`
+        and other formats still explain and verify (the report they write shows it)."""
+        from sla_sea.analysis.hints import MoveVetter
+
+        vetted: list[str] = []
+        real = MoveVetter.vet
+
+        def spy(self: MoveVetter, move: object, target: str) -> object:
+            vetted.append(target)
+            return real(self, move, target)  # type: ignore[arg-type]
+
+        monkeypatch.setattr(MoveVetter, "vet", spy)
+        rrosace = ("examples/rrosace/model.yaml", "examples/rrosace/mappings/distributed.yaml")
+        quiet = run(capsys, *rrosace, "-q")[:2]
+        assert vetted == []
+        full = run(capsys, *rrosace)[:2]
+        assert vetted, "the full report verifies the moves it proposes"
+        headline = full[1].splitlines()[0]  # one mapping: its summary heads the report
+        assert (full[0], quiet) == (1, (1, f"{rrosace[1]}: {headline}\n"))
+        # The same verdicts with --strict (the explanations are errors, not warnings).
+        assert run(capsys, *rrosace, "-q", "--strict")[:2] == quiet
+        vetted.clear()
+        run(capsys, *rrosace, "-q", "--format", "json")
+        assert vetted
+
     def test_output_file_gets_report_terminal_gets_summary(
         self, capsys: pytest.CaptureFixture[str], tmp_path: FsPath
     ) -> None:
-        """-o writes the JUnit report to the file and only the summaries to stdout."""
+        """-o writes the JUnit report to the file and only the summaries to the terminal.
+
+        They go to stderr: stdout carries nothing but a result.
+        """
         target = tmp_path / "report.xml"
-        code, out, _ = run(capsys, MODEL, P1, P2, "--format", "junit", "-o", str(target))
-        assert (code, out) == (1, f"{SUMMARY1}\n{SUMMARY2}\n")
+        code, out, err = run(capsys, MODEL, P1, P2, "--format", "junit", "-o", str(target))
+        assert (code, out, err) == (1, "", f"{SUMMARY1}\n{SUMMARY2}\n")
         root = ET.fromstring(target.read_text())
         assert root.get("failures") == "1"
 

@@ -23,7 +23,7 @@ from sla_sea.loader import LoadLimits, load_sea_text, load_sla, load_sla_text
 ROOT = FsPath(__file__).resolve().parents[1]
 SRC = ROOT / "src/sla_sea"
 DOC = ROOT / "docs/errors.md"
-CODE_LITERAL = re.compile(r"[\"']([EW][0-9]{3})[\"']")
+CODE_LITERAL = re.compile(r"[\"']([EWN][0-9]{3})[\"']")
 
 _M = "sla: x\ntime_unit: ms\n"
 _AB = _M + "models:\n  A: {period: 10, outputs: [t]}\n  B: {period: 10, inputs: [a]}\n"
@@ -168,9 +168,67 @@ _SSD = (
     '<osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation>'
     "</ssd:Annotations></ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n"
 )
+#: `_SSD` without the OSP annotation: no master by default.
+_SSD_PLAIN = _SSD.format(b_type="Real", extra="").split("<ssd:DefaultExperiment>")[0] + (
+    "</ssd:SystemStructureDescription>\n"
+)
+_SSD_NO_MASTER = (
+    '<ssd:SystemStructureDescription name="s" version="1.0"'
+    ' xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"'
+    ' xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">\n'
+    '<ssd:System name="top"><ssd:Elements>\n<ssd:Component name="A" source="a.fmu">'
+    "{annotations}</ssd:Component>\n</ssd:Elements></ssd:System>\n"
+    "</ssd:SystemStructureDescription>\n"
+)
+_HINT = (
+    '<ssd:Annotations><ssc:Annotation type="com.opensimulationplatform">'
+    '<osp:StepSizeHint value="{}"/></ssc:Annotation></ssd:Annotations>'
+)
+_BASE = "<BaseStepSize>0.01</BaseStepSize>\n"
 _ONE_SIM = '<Simulators><Simulator name="A" source="a.fmu" stepSize="{step}"/></Simulators>\n'
 _STRUCT = "sla: x\ntime_unit: ms\nstructure: {file}\n"
 _AB_SEA = "sea: s\nprocessors: {lp1: [A], lp2: [B]}\n"
+
+_A_SEA = "sea: s\nprocessors: {lp1: [A]}\n"
+
+_TWO_SIMS = (
+    '<Simulators><Simulator name="A" source="a.fmu"/><Simulator name="B" source="b.fmu"/>'
+    "</Simulators>\n"
+)
+_SSD_HEAD = (
+    '<ssd:SystemStructureDescription name="s" version="1.0"'
+    ' xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"'
+    ' xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">\n'
+)
+#: Two tools' step sizes: libcosim's base step 10 ms, OMSimulator's master 5 ms.
+_SSD_STEPS = (
+    _SSD_HEAD + '<ssd:System name="top"><ssd:Elements><ssd:Component name="A" source="a.fmu"/>'
+    '</ssd:Elements>\n<ssd:Annotations><ssc:Annotation type="org.openmodelica">'
+    '<oms:SimulationInformation xmlns:oms="https://raw.githubusercontent.com/OpenModelica/'
+    'OMSimulator/master/schema/oms.xsd">\n<oms:FixedStepMaster description="oms-ma"'
+    ' stepSize="0.005"/></oms:SimulationInformation></ssc:Annotation></ssd:Annotations>'
+    "</ssd:System>\n<ssd:DefaultExperiment><ssd:Annotations>"
+    '<ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm'
+    ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">'
+    '<osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation>'
+    "</ssd:Annotations></ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n"
+)
+#: `A.y` feeds the system's own output: the configuration's boundary, no dataflow.
+_SSD_OUT = (
+    _SSD_STEPS.replace(
+        '<ssd:System name="top"><ssd:Elements><ssd:Component name="A" source="a.fmu"/>',
+        '<ssd:System name="top"><ssd:Connectors><ssd:Connector name="out" kind="output"/>'
+        '</ssd:Connectors><ssd:Elements><ssd:Component name="A" source="a.fmu"><ssd:Connectors>'
+        '<ssd:Connector name="y" kind="output"/></ssd:Connectors></ssd:Component>',
+    )
+    .replace(
+        "</ssd:Elements>\n<ssd:Annotations>",
+        '</ssd:Elements>\n<ssd:Connections><ssd:Connection startElement="A" startConnector="y"'
+        ' endConnector="out"/></ssd:Connections><ssd:Annotations>',
+    )
+    .replace(' stepSize="0.005"', ' stepSize="0.01"')
+)
 
 #: code -> files written beside `model.yaml` (the model is then loaded from disk).
 FILES: dict[str, dict[str, str]] = {
@@ -184,19 +242,24 @@ FILES: dict[str, dict[str, str]] = {
     "E124": {
         "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="-1") + "</OspSystemStructure>\n"
     },
-    "E125": {
+    # An SSP without `osp:FixedStepAlgorithm` names no master: periods are the file's.
+    "E125": {"SystemStructure.ssd": _SSD_NO_MASTER.format(annotations="")},
+    "E126": {"SystemStructure.ssd": _SSD_NO_MASTER.format(annotations=_HINT.format("1e-10"))},
+    "E127": {
         "OspSystemStructure.xml": _OSP
-        + '<Simulators><Simulator name="A" source="a.fmu"/></Simulators>\n'
+        + _BASE
+        + _ONE_SIM.format(step="0.01")
         + "</OspSystemStructure>\n"
     },
-    "E126": {
-        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="1e-10") + "</OspSystemStructure>\n"
-    },
-    "E127": {
-        "OspSystemStructure.xml": _OSP + _ONE_SIM.format(step="0.01") + "</OspSystemStructure>\n"
+    "E128": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _ONE_SIM.format(step="0.01")
+        + "</OspSystemStructure>\n"
     },
     "W402": {
         "OspSystemStructure.xml": _OSP
+        + _BASE
         + _ONE_SIM.format(step="0.01")
         + '<Functions><LinearTransformation name="f" factor="2" offset="0"/></Functions>\n'
         + "</OspSystemStructure>\n"
@@ -207,19 +270,57 @@ FILES: dict[str, dict[str, str]] = {
         + _ONE_SIM.format(step="0.025")
         + "</OspSystemStructure>\n"
     },
-    "E128": {
+    "E218": {
         "OspSystemStructure.xml": _OSP
         + "<BaseStepSize>0.01</BaseStepSize>\n"
         + _ONE_SIM.format(step="0.01")
         + "</OspSystemStructure>\n"
     },
-    "E129": {"SystemStructure.ssd": _SSD.format(b_type="Real", extra="")},
+    "E219": {"SystemStructure.ssd": _SSD.format(b_type="Real", extra="")},
     "W404": {
         "SystemStructure.ssd": _SSD.format(
             b_type="Real", extra='<ssd:Connector name="v" kind="input"><ssc:Real/></ssd:Connector>'
         )
     },
     "W405": {"SystemStructure.ssd": _SSD.format(b_type="Integer", extra="")},
+    "W409": {"SystemStructure.ssd": _SSD_PLAIN},
+    "W410": {"SystemStructure.ssd": _SSD_PLAIN},
+    "W411": {
+        "SystemStructure.ssd": _SSD_NO_MASTER.format(
+            annotations='<ssd:Connectors><ssd:Connector name="v" kind="input"/></ssd:Connectors>'
+        )
+    },
+    "W420": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + "<Algorithm>ecco</Algorithm>\n"
+        + '<Simulators><Simulator name="A" source="a.fmu"/></Simulators>\n'
+        + "</OspSystemStructure>\n"
+    },
+    "W421": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _TWO_SIMS
+        + '<Connections><VariableConnection><Variable simulator="A" name="y" causality="input"/>'
+        + '<Variable simulator="B" name="u"/></VariableConnection></Connections>\n'
+        + "</OspSystemStructure>\n"
+    },
+    "W422": {"SystemStructure.ssd": _SSD_STEPS},
+    "N501": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _ONE_SIM.format(step="0.0")
+        + "</OspSystemStructure>\n"
+    },
+    "N502": {"SystemStructure.ssd": _SSD_OUT},
+    "N503": {
+        "OspSystemStructure.xml": _OSP
+        + _BASE
+        + _TWO_SIMS
+        + '<Connections><VariableConnection><Variable simulator="A" name="y"/>'
+        + '<Variable simulator="B" name="u"/></VariableConnection></Connections>\n'
+        + "</OspSystemStructure>\n"
+    },
 }
 TRIGGERS.update(
     {
@@ -228,19 +329,24 @@ TRIGGERS.update(
         "E122": (_STRUCT.format(file="system.ssp"), None, LoadLimits()),
         "E123": (_STRUCT.format(file="other.xml"), None, LoadLimits()),
         "E124": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
-        "E125": (_STRUCT.format(file="OspSystemStructure.xml"), None, LoadLimits()),
-        "E126": ("sla: x\nstructure: OspSystemStructure.xml\n", None, LoadLimits()),
+        "E125": (_STRUCT.format(file="SystemStructure.ssd"), None, LoadLimits()),
+        "E126": ("sla: x\nstructure: SystemStructure.ssd\n", None, LoadLimits()),
+        "E128": (
+            _STRUCT.format(file="OspSystemStructure.xml") + "master: ecos\nbase_step: 0.01\n",
+            None,
+            LoadLimits(),
+        ),
         "E127": (
             _STRUCT.format(file="OspSystemStructure.xml") + "models: {A: {period: 20}}\n",
             None,
             LoadLimits(),
         ),
-        "E128": (
+        "E218": (
             _STRUCT.format(file="OspSystemStructure.xml") + "tune: {A: {min: 25, max: 29}}\n",
             None,
             LoadLimits(),
         ),
-        "E129": (
+        "E219": (
             _STRUCT.format(file="SystemStructure.ssd") + "tune: {A: {min: 10, max: 20}}\n",
             None,
             LoadLimits(),
@@ -263,6 +369,28 @@ TRIGGERS.update(
             LoadLimits(),
         ),
         "W405": (_STRUCT.format(file="SystemStructure.ssd"), _AB_SEA, LoadLimits()),
+        "W409": (
+            _STRUCT.format(file="SystemStructure.ssd") + "master: fmpy\nbase_step: 0.01\n",
+            _AB_SEA,
+            LoadLimits(),
+        ),
+        "W410": (
+            _STRUCT.format(file="SystemStructure.ssd") + "periods: {A: 50, B: 20}\n",
+            "sea: s\nprocessors: {lp1: {order: [A], timestep: 10},"
+            " lp2: {order: [B], timestep: 10}}\n",
+            LoadLimits(),
+        ),
+        "W411": (
+            _STRUCT.format(file="SystemStructure.ssd") + "master: fmpy\nbase_step: 0.01\n",
+            "sea: s\nprocessors: {lp1: [A]}\n",
+            LoadLimits(),
+        ),
+        "W420": (_STRUCT.format(file="OspSystemStructure.xml"), _A_SEA, LoadLimits()),
+        "W421": (_STRUCT.format(file="OspSystemStructure.xml"), _AB_SEA, LoadLimits()),
+        "W422": (_STRUCT.format(file="SystemStructure.ssd"), _A_SEA, LoadLimits()),
+        "N501": (_STRUCT.format(file="OspSystemStructure.xml"), _A_SEA, LoadLimits()),
+        "N502": (_STRUCT.format(file="SystemStructure.ssd"), _A_SEA, LoadLimits()),
+        "N503": (_STRUCT.format(file="OspSystemStructure.xml"), _AB_SEA, LoadLimits()),
     }
 )
 
@@ -281,7 +409,7 @@ def emitted_codes() -> set[str]:
 
 def documented() -> dict[str, str]:
     """``## E101 `yaml-syntax` `` headings of docs/errors.md -> the name they give."""
-    heads = re.findall(r"^## ([EW][0-9]{3}) `([a-z0-9-]+)`", DOC.read_text(encoding="utf-8"), re.M)
+    heads = re.findall(r"^## ([EWN][0-9]{3}) `([a-z0-9-]+)`", DOC.read_text(encoding="utf-8"), re.M)
     return dict(heads)
 
 
@@ -314,9 +442,10 @@ class TestCatalogue:
         assert documented() == CODES
 
     def test_headings_are_in_code_order(self) -> None:
-        """The catalogue lists codes in ascending order, so a reader can scan it."""
+        """The catalogue lists codes in ascending order of their numbers (E1xx-E3xx, W4xx,
+        N5xx), so a reader can scan it."""
         heads = list(documented())
-        assert heads == sorted(heads)
+        assert heads == sorted(heads, key=lambda code: code[1:])
 
     def test_every_emitted_code_has_a_trigger(self) -> None:
         """Each code the code base can emit has an input below; reserved codes have none."""

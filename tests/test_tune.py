@@ -124,7 +124,7 @@ class TestTheExample:
         assert code == 1
         assert out == ""
         assert "conflicting constraints: `p-fresh`" in err
-        assert "`p-fresh` cannot hold with steps in p 10/20, c 20/30/40/50/60 ms" in err
+        assert "`p-fresh` cannot hold even alone with steps in p 10/20, c 20/30/40/50/60 ms" in err
 
     def test_processor_options_are_refused(
         self, example: Path, capsys: pytest.CaptureFixture[str]
@@ -170,7 +170,7 @@ class TestTies:
         with pytest.raises(TuneError, match="positive integers"):
             tune_steps(sla, {"c": (0,)})
         with pytest.raises(TuneError, match="unknown master"):
-            tune_steps(sla, master="ecos")
+            tune_steps(sla, master="nosuch")
 
 
 SSD = """<?xml version="1.0" encoding="UTF-8"?>

@@ -7,6 +7,7 @@ The configuration is the issue's example (``examples/tune-steps``): base step
 from __future__ import annotations
 
 import shutil
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -40,7 +41,7 @@ def test_ranges_allow_the_multiples_of_the_base_step(tmp_path: Path) -> None:
     sla = _load(tmp_path, HEAD + "tune:\n  c: {min: 15, max: 60}\n  p: {min: 10, max: 10}\n")
     tuning = sla.tuning  # type: ignore[attr-defined]
     assert tuning.master == "libcosim"
-    assert tuning.base_step == 10
+    assert tuning.base == Fraction(1, 100)  # libcosim's base step, `BaseStepSize` 0.01
     assert tuning.configuration.endswith("OspSystemStructure.xml")
     assert [(r.model, r.low, r.high, r.steps) for r in tuning.ranges] == [
         ("c", 15, 60, (20, 30, 40, 50, 60)),
@@ -59,12 +60,12 @@ def test_every_problem_is_located_at_once(tmp_path: Path) -> None:
         + "  q: {min: 31, max: 39}\n"  # line 7
         + "  c: {min: 2.5, maxi: 60}\n",  # line 8
     )
-    codes = [(code, line) for code, line, _, _ in errors]
-    assert codes == [("E201", 5), ("E128", 6), ("E128", 7), ("E104", 8), ("E103", 8)]
+    codes = sorted((line, code) for code, line, _, _ in errors)
+    assert codes == [(5, "E201"), (6, "E218"), (7, "E218"), (8, "E103"), (8, "E104")]
     messages = {(c, ln): m for c, ln, _, m in errors}
     assert "`tune` names `cc`, which is not a simulator of the configuration" in messages["E201", 5]
-    assert "is empty: `min` 30 ms is above `max` 10 ms" in messages["E128", 6]
-    assert "31..39 ms, holds no step libcosim can run" in messages["E128", 7]
+    assert "is empty: `min` 30 ms is above `max` 10 ms" in messages["E218", 6]
+    assert "31..39 ms, holds no step libcosim runs" in messages["E218", 7]
 
 
 def test_did_you_mean(tmp_path: Path) -> None:
@@ -88,7 +89,7 @@ def test_a_model_of_the_model_file_is_no_simulator(tmp_path: Path) -> None:
 def test_a_simulator_with_an_offset_cannot_be_tuned(tmp_path: Path) -> None:
     text = HEAD + "models: {c: {offset: 10}}\ntune: {c: {min: 20, max: 60}}\n"
     ((code, line, _, message),) = _errors(tmp_path, text)
-    assert (code, line) == ("E129", 5)
+    assert (code, line) == ("E219", 5)
     assert "`c` has an offset (10 ms)" in message
 
 
@@ -118,5 +119,5 @@ def test_wrong_shapes(tmp_path: Path, bad: str) -> None:
 def test_a_huge_range_is_refused_before_it_is_enumerated(tmp_path: Path) -> None:
     text = HEAD + "tune: {c: {min: 10, max: 9223372036854775807}}\n"
     ((code, line, _, message),) = _errors(tmp_path, text)
-    assert (code, line) == ("E128", 4)
+    assert (code, line) == ("E218", 4)
     assert "holds more than 1000 steps of 10 ms" in message

@@ -131,7 +131,7 @@ class TestOspIs:
         config.write_text(text)
         with pytest.raises(LoadError) as caught:
             write_steps(str(config), {"c": Fraction(3, 50)}, str(config))
-        assert caught.value.diagnostics[0].code == "E129"
+        assert caught.value.diagnostics[0].code == "E219"
         assert config.read_text() == text
 
     def test_a_configuration_changed_since_it_was_read_is_refused(self, tmp_path: Path) -> None:
@@ -152,7 +152,7 @@ class TestOspIs:
         config.write_bytes(text.encode("utf-16"))
         with pytest.raises(LoadError) as caught:
             write_steps(str(config), {"c": Fraction(3, 50)}, str(tmp_path / "fixed.xml"))
-        assert caught.value.diagnostics[0].code == "E129"
+        assert caught.value.diagnostics[0].code == "E219"
 
 
 SSD = """<?xml version="1.0" encoding="UTF-8"?>
@@ -238,6 +238,6 @@ class TestSsp:
         with pytest.raises(LoadError) as caught:
             write_steps(str(config), {"c": Fraction(3, 50)}, str(tmp_path / "fixed.ssd"))
         (d,) = caught.value.diagnostics
-        assert d.code == "E129"
+        assert d.code == "E219"
         assert "`c`" in d.message
         assert not (tmp_path / "fixed.ssd").exists()

@@ -4,7 +4,8 @@ A code never changes meaning once released; the kebab-case name says what is
 wrong, so that a reader of ``concise`` output or a CI log knows the fault
 without looking it up. Ranges: ``E1xx`` the YAML text and its structure,
 ``E2xx`` references and semantics of the inputs (both from the loader),
-``E3xx`` constraint violations (from the checker), ``W4xx`` warnings.
+``E3xx`` constraint violations (from the checker), ``W4xx`` warnings, ``N5xx``
+notes (how a configuration was read where it leaves a choice open).
 """
 
 from __future__ import annotations
@@ -36,8 +37,7 @@ CODES: dict[str, str] = {
     "E125": "missing-period",
     "E126": "time-not-representable",
     "E127": "structure-clash",
-    "E128": "empty-step-range",
-    "E129": "untunable-step",
+    "E128": "master-cannot-run",
     # E2xx: what the document says, checked against itself and the SLA.
     "E201": "unknown-model",
     "E202": "unknown-port",
@@ -56,6 +56,8 @@ CODES: dict[str, str] = {
     "E215": "empty-processor",
     "E216": "invalid-initial-value",
     "E217": "ambiguous-constraint-kind",
+    "E218": "empty-step-range",
+    "E219": "untunable-step",
     # E3xx: constraint violations, reported by the checker.
     "E301": "max-latency-exceeded",
     "E302": "min-latency-not-reached",
@@ -70,4 +72,14 @@ CODES: dict[str, str] = {
     "W406": "effective-step-size",
     "W407": "unconnected-input",
     "W408": "unread-output",
+    "W409": "start-value-overridden",
+    "W410": "value-from-future",
+    "W411": "master-miswires",
+    "W420": "variable-step",
+    "W421": "contradicted-direction",
+    "W422": "conflicting-step-sizes",
+    # N5xx: notes: how the reader read what the file leaves open (never fail a run).
+    "N501": "step-size-reading",
+    "N502": "system-boundary",
+    "N503": "assumed-direction",
 }

@@ -24,6 +24,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from sla_sea.analysis.checker import CheckOptions, check
+from sla_sea.masters.steps import rule
 from sla_sea.model import (
     CoincidenceConstraint,
     Constraint,
@@ -34,7 +35,6 @@ from sla_sea.model import (
     Port,
     Sla,
 )
-from sla_sea.semantics.masters import LIBCOSIM
 from tests.property.budget import costly
 
 pytest.importorskip("cvxpy")
@@ -42,6 +42,9 @@ pytest.importorskip("cvxpy")
 from sla_sea.allocator.tune import encode as encode_module
 from sla_sea.allocator.tune import search as search_module
 from sla_sea.allocator.tune import tune_steps
+
+#: libcosim's rule on a base step of one tick (the SLAs here have no configuration).
+LIBCOSIM = rule("libcosim", "ms")
 
 pytestmark = pytest.mark.property
 
@@ -170,8 +173,15 @@ def _agrees(sla: Sla, ranges: dict[str, tuple[int, ...]], time_limit: float | No
         conflict = tuple(c for c in sla.constraints if c.name in result.conflict)
         assert conflict, "an infeasible search names the constraints that conflict"
         assert not any(_holds(sla, a, conflict) for a in _assignments(ranges))
-        for dropped in conflict:
-            rest = tuple(c for c in conflict if c is not dropped)
+        # Those that cannot hold even alone are each named (as the allocator names them) ...
+        alone = [c for c in conflict if c.name in result.conflict_alone]
+        for c in alone:
+            assert not any(_holds(sla, a, (c,)) for a in _assignments(ranges)), c.name
+        # ... and the others form a minimal conflicting set.
+        joint = tuple(c for c in conflict if c not in alone)
+        assert not joint or not any(_holds(sla, a, joint) for a in _assignments(ranges))
+        for dropped in joint:
+            rest = tuple(c for c in joint if c is not dropped)
             assert any(_holds(sla, a, rest) for a in _assignments(ranges)), "not minimal"
         return
     assert result.status == "optimal", result

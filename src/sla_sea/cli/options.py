@@ -11,6 +11,14 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the checker's start-up loads no `fractions` (a test pins its modules)
+    from fractions import Fraction
+
+#: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
+#: the options loads no importer (a test keeps the two equal).
+MASTER_CHOICES = ("libcosim", "ecos", "fmpy")
 
 
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:
@@ -86,3 +94,27 @@ def host_port(text: str) -> str:
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
         raise _fail("HOST:PORT with a port from 1 to 65535", text)
     return text
+
+
+def base_step(text: str) -> str:
+    """A master's base step: seconds (``0.01``) or with a unit (``10ms``); kept as written."""
+    # Imported only when the option is given: `sla-check` without it loads no master.
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
+
+    if parse_base_step(text) is None:
+        raise _fail(EXPECTED, text)
+    return text
+
+
+def step_size(text: str) -> Fraction:
+    """``sla import --step-size``: seconds (``0.01``) or with a unit (``10ms``), exact.
+
+    The same form and bounds as a master's base step (a hostile exponent is refused
+    before any arithmetic).
+    """
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
+
+    seconds = parse_base_step(text)
+    if seconds is None:
+        raise _fail(EXPECTED, text)
+    return seconds

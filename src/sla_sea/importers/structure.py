@@ -47,7 +47,8 @@ class Component:
     source: str | None
     connectors: tuple[Connector, ...]
     span: Span
-    #: The configuration's own step size (OSP `stepSize`/`BaseStepSize`, SSP annotation).
+    #: The configuration's own step size as written (OSP `stepSize`, else `BaseStepSize`;
+    #: SSP `osp:StepSizeHint`, else the tools' system steps): a master rounds it.
     period: Timing | None = None
     #: The FMU's suggestion (FMI 3 periodic clock, else `DefaultExperiment stepSize`).
     fmu_period: Timing | None = None
@@ -90,7 +91,9 @@ class Structure:
     warnings: tuple[Diagnostic, ...] = ()
     #: Ignored items (parameters, functions...) for `--verbose` listings.
     ignored: tuple[str, ...] = ()
-    #: The master's base step (OSP `BaseStepSize`, SSP OSP annotation), if given.
+    #: The FMUs the configuration names that are not there (ports from the configuration).
+    absent_fmus: tuple[str, ...] = ()
+    #: The master's base step (OSP `BaseStepSize`, SSP `osp:FixedStepAlgorithm`), if given.
     base_step: Timing | None = None
     #: How the source tool exchanges data between simulators: libcosim's
     #: fixed-step algorithm transfers values only at common step boundaries.

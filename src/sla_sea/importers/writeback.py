@@ -72,7 +72,7 @@ def _check_encoding(data: bytes, label: str) -> None:
     head = data[:200].lower()
     if data[:2] in (b"\xff\xfe", b"\xfe\xff") or b"utf-16" in head or b"utf-32" in head:
         raise _fail(
-            "E129",
+            "E219",
             f"`{label}` is encoded in UTF-16 or UTF-32: its step sizes cannot be edited in place",
             Span.point(label),
             "not an ASCII-compatible encoding",
@@ -101,7 +101,7 @@ def plan(
         first = splices.get((start, end))
         if first is not None and first[0] != text:
             raise _fail(
-                "E129",
+                "E219",
                 f"`{model}` and `{first[1].model}` take their step from one attribute, and"
                 f" get different steps ({edit.after.strip()} s and {first[0].strip()} s)",
                 edit.where,
@@ -140,7 +140,7 @@ def _one(
     tag = start_tag(data, element.offset) if element is not None and attribute else None
     if element is None or tag is None or (not own and tag.find(attribute) is None):
         raise _fail(
-            "E129",
+            "E219",
             f"the step of `{model}` is not an attribute sla_sea can edit"
             + (f" (it comes from `{element.tag}`)" if element is not None else ""),
             span,
@@ -188,7 +188,7 @@ def write_steps(
     """
     if _same(config, out):
         raise _fail(
-            "E129",
+            "E219",
             f"the output `{out}` is the configuration itself, which is never overwritten",
             Span.point(out),
             "same file",
@@ -199,7 +199,7 @@ def write_steps(
         now = structure.sources.get(label)
         if now is not None and now != text:
             raise _fail(
-                "E129",
+                "E219",
                 f"`{label}` changed since it was read: the steps were chosen for another text",
                 Span.point(label),
                 "changed",

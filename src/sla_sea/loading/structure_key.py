@@ -13,13 +13,15 @@ input, another period) is an error located in both files.
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from sla_sea.diagnostics import Label, LoadError
+from sla_sea.diagnostics import Diagnostic, Label, LoadError
 from sla_sea.importers import Structure, read_fmus, read_structure
 from sla_sea.importers.to_sla import choose_unit, dataflows, models, timings
 from sla_sea.loading.endpoints import ModelInfo
 from sla_sea.loading.files import LoadLimits
+from sla_sea.loading.master_key import master_plan
 from sla_sea.loading.sla_reader import Imported
 from sla_sea.loading.suggest import did_you_mean
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq
@@ -52,8 +54,14 @@ def read_key(
     models_node: YNode | None,
     limits: LoadLimits,
     periods_node: YNode | None = None,
+    *,
+    master_nodes: tuple[YNode | None, YNode | None] = (None, None),
 ) -> Imported | None:
-    """Import the configuration; set the loader's unit and register its models and dataflows."""
+    """Import the configuration; set the loader's unit and register its models and dataflows.
+
+    ``master_nodes``: the model file's ``master:`` and ``base_step:`` (the loader's
+    ``--master`` choice overrides them): the master whose execution gives the periods.
+    """
     files = _paths(loader, node)
     if not files:
         return None
@@ -67,18 +75,30 @@ def read_key(
         loader.sources.update(exc.sources)
         return None
     loader.sources.update(structure.sources)
-    if loader.unit is None:
-        loader.unit = choose_unit(structure, loader.report)
-        if loader.unit is None:
-            return None
+    as_written = structure
+    planned = master_plan(loader, structure, *master_nodes)
+    if planned is None:
+        return None
+    structure, plan = planned
     written = _written_periods(loader, structure, models_node)
     if periods_node is not None:
         _periods_key(loader, structure, periods_node, written)
-    timed = timings(structure, loader.unit, written, loader.report)
+    if loader.unit is None:
+        # Only the times used choose the unit: a period the model file writes
+        # replaces the FMU's, whose step then need not be representable.
+        steps = plan.timesteps() if plan else ()
+        loader.unit = choose_unit(structure, loader.report, steps, written)
+        if loader.unit is None:
+            return None
+    notes: list[Diagnostic] = []
+    timed = timings(structure, loader.unit, written, loader.report, notes)
     if len(timed) != len(structure.components):
         return None
-    imported = Imported(structure)
+    if notes:
+        structure = replace(structure, warnings=(*structure.warnings, *notes))
+    imported = Imported(structure, plan=plan, written=as_written)
     for m in models(structure, timed):
+        m = plan.with_initial(m) if plan else m  # noqa: PLW2901 - the master's initial values
         imported.models[m.name] = m
         imported.names.add(m.name)
         imported.names.update(p.name for p in (*m.inputs, *m.outputs))

@@ -1,13 +1,15 @@
 """Each constraint as the step combinations it forbids, evaluated under the master's rule.
 
-With one processor per simulator (libcosim), a constraint's verdict depends only
-on the steps of the simulators on its paths: each hop's read rule is fixed by
-its producer's and consumer's steps (``exchange: common-steps``: their lcm), and
-a path composes its hops. So, as the allocator does with hop delays
-(``allocator/encoding.py``), every combination of the tuned simulators' steps on
-a constraint is evaluated with the checker's own chain, on the SLA and SEA the
-master executes (``StepSpace.execution``), and the forbidden ones become
-no-goods over the one-hot step variables, generalised greedily. Coincidence
+With one processor per simulator (each master's SEA), a constraint's verdict
+depends only on the steps of the simulators on its paths: each hop's read rule
+is fixed by its producer's and consumer's steps (libcosim's ``common-steps``:
+their lcm; Ecos: the base step; FMPy: the one step), and a path composes its
+hops. The decisions that set those simulators are the constraint's keys. So,
+as the allocator does with hop delays (``allocator/encoding.py``), every
+combination of the decisions' steps on a constraint is evaluated with the
+checker's own chain, on the SLA and SEA the master executes
+(``StepSpace.execution``), and the forbidden ones become no-goods over the
+one-hot step variables, generalised greedily. Coincidence
 groups of many paths are encoded through their pairs of paths: a path's latency
 profile (with its consumer's step, which indexes it) is fixed by its own
 simulators' steps. A constraint with too many combinations is left to the
@@ -73,7 +75,9 @@ def _sub(sla: Sla, paths: Sequence[Path]) -> Sla:
 def _chains(
     space: StepSpace, sub: Sla, paths: Sequence[Path], steps: Mapping[str, int]
 ) -> tuple[Sla, list[Chain]]:
-    stepped, sea = space.master.execution(sub, steps)
+    """The chains of ``paths`` with the decisions at ``steps``, on the part ``sub`` of the SLA."""
+    each = {m: s for m, s in space.expand(steps).items() if sub.has_model(m)}
+    stepped, sea = space.master.execution(sub, each)
     return stepped, [Chain.of(stepped, sea, p) for p in paths]
 
 
@@ -90,9 +94,7 @@ def holds_at(
     the checker's default limit counts as forbidden: the checker could not verify it.
     """
     part = sub if sub is not None else _sub(space.sla, paths)
-    stepped, chains = _chains(
-        space, part, paths, {k: v for k, v in steps.items() if part.has_model(k)}
-    )
+    stepped, chains = _chains(space, part, paths, steps)
     period = stepped.model(paths[0].consumer).period
     if group_window(chains, period) // period > DEFAULT_MAX_INSTANCES:
         return False
@@ -100,10 +102,11 @@ def holds_at(
 
 
 def _keys(space: StepSpace, paths: Sequence[Path]) -> tuple[str, ...]:
-    tuned = set(space.names)
+    """The decisions that set a simulator on ``paths``."""
+    decision = {m: d for d in space.names for m in space.members[d]}
     seen: dict[str, None] = {}
     for p in paths:
-        seen.update((m, None) for m in p.models if m in tuned)
+        seen.update((decision[m], None) for m in p.models if m in decision)
     return tuple(seen)
 
 

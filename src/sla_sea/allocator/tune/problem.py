@@ -1,10 +1,11 @@
 """The step-size MILP: one-hot step variables, the constraints' no-goods, the cost objective.
 
-``y[m, s] = 1``: simulator ``m`` runs at step ``s``, exactly one per tuned
-simulator. Each constraint's forbidden step combinations are no-good rows
+``y[d, s] = 1``: decision ``d`` (a step that sets one or more simulators) is
+``s``, exactly one per decision. Each constraint's forbidden step combinations are no-good rows
 (``encode.py``), coincidence groups of many paths pairwise rows over profile
 binaries (the allocator's ``families.add_pairwise``). The objective is linear in
-``y``: ``sum(cost_m / s * y[m, s])``, plus a tie-break term per changed step.
+``y``: ``sum(cost_d / s * y[d, s])`` (``cost_d``: the costs of the simulators ``d``
+sets), plus a tie-break term per changed step.
 
 When every ``cost / step`` is a multiple of ``1 / scale`` for a scale up to
 :data:`MAX_SCALE`, the costs are scaled to integers and each change weighs
@@ -155,10 +156,11 @@ def _restricted(sla: Sla, names: set[str]) -> Sla:
 def _scale(space: StepSpace) -> int | None:
     """The lcm of the denominators of every ``cost / step``, if at most :data:`MAX_SCALE`."""
     scale = 1
-    for m in space.sla.models:
-        steps = space.choices.get(m.name, (m.period,))
+    terms = [(space.decision_weight(d), space.choices[d]) for d in space.names]
+    terms += [(space.weight(m), (space.sla.model(m).period,)) for m in space.fixed()]
+    for weight, steps in terms:
         for s in steps:
-            scale = lcm(scale, (space.weight(m.name) / s).denominator)
+            scale = lcm(scale, (weight / s).denominator)
             if scale > MAX_SCALE:
                 return None
     return scale
@@ -203,13 +205,9 @@ def build(
 def _objective(problem: TuneProblem) -> None:
     space, milp, scale = problem.space, problem.milp, problem.scale
     factor = Fraction(scale or 1)
-    coeffs = {k: float(space.weight(m) / s * factor) for (m, s), k in problem.y.items()}
-    tuned = set(space.names)
+    coeffs = {k: float(space.decision_weight(d) / s * factor) for (d, s), k in problem.y.items()}
     milp.constant = float(
-        sum(
-            (space.weight(m.name) / m.period for m in space.sla.models if m.name not in tuned),
-            Fraction(0),
-        )
+        sum((space.weight(m) / space.sla.model(m).period for m in space.fixed()), Fraction(0))
         * factor
     )
     if scale is not None:

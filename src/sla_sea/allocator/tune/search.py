@@ -26,8 +26,8 @@ from sla_sea.allocator.tune.space import StepSpace, space_of
 from sla_sea.allocator.warm import Best
 from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.analysis.report import Report
+from sla_sea.masters.steps import StepRule
 from sla_sea.model import Constraint, Sea, Sla
-from sla_sea.semantics.masters import Master
 
 #: Share of the time limit the up-front encoding may take (the rest is left to cuts).
 ENCODE_SHARE = 0.5
@@ -38,9 +38,9 @@ class TuneResult:
     """What :func:`tune_steps` found; ``steps`` are always checker-verified when present."""
 
     status: str
-    #: Every tuned simulator's chosen step (None: no verified answer).
+    #: Every decision's chosen step, by its first simulator (None: no verified answer).
     steps: Mapping[str, int] | None
-    #: ``(simulator, step before, step after)`` for each step that changes.
+    #: ``(decision, step before, step after)`` for each step that changes.
     changes: tuple[tuple[str, int, int], ...]
     #: ``sum(cost / step)`` at the chosen steps, and at the current ones (per time unit).
     cost: Fraction | None
@@ -63,7 +63,14 @@ class TuneResult:
     lazy_constraints: tuple[str, ...] = ()
     conflict: tuple[str, ...] = ()
     conflict_minimal: bool = True
+    #: The constraints of ``conflict`` that no steps keep even alone (the rest conflict
+    #: together, a minimal set when ``conflict_minimal``).
+    conflict_alone: tuple[str, ...] = ()
     message: str = ""
+    #: The simulators each decision sets (itself first; several for a shared step).
+    members: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    #: The master whose rule the steps follow.
+    master: str = "libcosim"
     details: Mapping[str, Any] = field(default_factory=dict)
 
     @property
@@ -101,7 +108,7 @@ def tune_steps(
     sla: Sla,
     ranges: Mapping[str, Sequence[int]] | None = None,
     *,
-    master: str | Master | None = None,
+    master: str | StepRule | None = None,
     time_limit: float | None = None,
     solver: str = "highs",
     explain: bool = True,
@@ -110,8 +117,8 @@ def tune_steps(
     """The steps of the tuned simulators that keep every constraint, at the least cost.
 
     ``ranges`` (simulator -> allowed steps) default to the model file's ``tune:``
-    section; ``master`` to its master (libcosim). Ties in cost go to the fewest
-    changed steps. Every answer is the checker's: ``result.report`` is
+    section; ``master`` to the master of its configuration (libcosim when none).
+    Ties in cost go to the fewest changed steps. Every answer is the checker's: ``result.report`` is
     :func:`sla_sea.analysis.checker.check` of the SLA at those steps.
 
     Raises:
@@ -172,6 +179,8 @@ def _result(  # noqa: PLR0917 - the run's pieces, handed over once
         "solves": loop.solves,
         "cuts": problem.cuts,
         "exact_ties": problem.scale is not None,
+        "members": dict(space.members),
+        "master": space.master.master,
         "exact_constraints": tuple(e.constraint.name for e in problem.encodings if e.exact),
         "lazy_constraints": tuple(e.constraint.name for e in problem.encodings if not e.exact),
         "details": {
@@ -203,13 +212,15 @@ def _result(  # noqa: PLR0917 - the run's pieces, handed over once
         )
     message = _no_steps(status, loop)
     conflict: tuple[str, ...] = ()
+    alone: tuple[str, ...] = ()
     minimal = True
     if status == INFEASIBLE and explain:
         found_conflict = deletion_filter(
             space.sla, AllocationOptions(), 1, _feasible(space, deadline, loop.solver)
         )
         conflict, minimal = found_conflict.constraints, found_conflict.minimal
-        message = phrase(space, conflict, minimal)
+        alone = found_conflict.alone
+        message = phrase(space, conflict, minimal, alone)
     return TuneResult(
         status,
         None,
@@ -222,6 +233,7 @@ def _result(  # noqa: PLR0917 - the run's pieces, handed over once
         seconds=time.perf_counter() - start,
         conflict=conflict,
         conflict_minimal=minimal,
+        conflict_alone=alone,
         message=message,
         **common,
     )
@@ -259,15 +271,25 @@ def _feasible(space: StepSpace, deadline: float | None, solver: str) -> Any:
     return feasible
 
 
-def phrase(space: StepSpace, conflict: Sequence[str], minimal: bool) -> str:
-    """Why no steps work, in one sentence: the constraints, and the ranges they involve."""
-    quoted = [f"`{n}`" for n in conflict]
-    if len(quoted) == 1:
-        head = f"{quoted[0]} cannot hold"
-    elif len(quoted) == 2:
-        head = f"{quoted[0]} and {quoted[1]} cannot both hold"
-    else:
-        head = f"{', '.join(quoted[:-1])} and {quoted[-1]} cannot all hold"
+def _listed(names: Sequence[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else f"{', '.join(quoted[:-1])} and {quoted[-1]}"
+
+
+def phrase(
+    space: StepSpace, conflict: Sequence[str], minimal: bool, alone: Sequence[str] = ()
+) -> str:
+    """Why no steps work, in one sentence: the constraints (those that cannot hold even
+    alone first, as the allocator names them), and the ranges they involve."""
+    joint = [n for n in conflict if n not in alone]
+    heads = []
+    if alone:
+        heads.append(f"{_listed(alone)} cannot hold{' each' * (len(alone) > 1)} even alone")
+    if len(joint) == 1:
+        heads.append(f"{_listed(joint)} cannot hold")
+    elif joint:
+        heads.append(f"{_listed(joint)} cannot {'both' if len(joint) == 2 else 'all'} hold")
+    head = "; ".join(heads)
     named = set(conflict)
     involved: dict[str, None] = {}
     for c in space.sla.constraints:
@@ -277,9 +299,12 @@ def phrase(space: StepSpace, conflict: Sequence[str], minimal: bool) -> str:
             for p in constraint_paths(space.sla, c):
                 involved.update((m, None) for m in p.models)
     ranges = [
-        f"{m} {'/'.join(str(s) for s in space.choices[m])}" for m in space.names if m in involved
+        f"{d} {'/'.join(str(s) for s in space.choices[d])}"
+        for d in space.names
+        if any(m in involved for m in space.members[d])
     ]
-    fixed = [f"{m} {space.step(m)}" for m in involved if m not in space.choices]
+    untuned = set(space.fixed())
+    fixed = [f"{m} {space.sla.model(m).period}" for m in involved if m in untuned]
     parts = [
         f"steps in {', '.join(ranges)}" if ranges else "",
         f"fixed {', '.join(fixed)}" if fixed else "",
