@@ -241,3 +241,78 @@ class TestSsp:
         assert d.code == "E219"
         assert "`c`" in d.message
         assert not (tmp_path / "fixed.ssd").exists()
+
+
+#: OMSimulator's own form: the root system's `oms:FixedStepMaster` sets the step of every
+#: component below it (no OSP annotation anywhere), written in exponent notation.
+OMS_SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+  name="loop" version="1.0">
+  <ssd:System name="root">
+    <ssd:Elements>
+      <ssd:Component name="A" source="resources/a.fmu">
+        <ssd:Connectors><ssd:Connector name="y" kind="output"/></ssd:Connectors>
+      </ssd:Component>
+      <ssd:Component name="B" source="resources/b.fmu">
+        <ssd:Connectors><ssd:Connector name="u" kind="input"/></ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="A" startConnector="y" endElement="B" endConnector="u"/>
+    </ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations>
+          <oms:SimulationInformation>
+            <!-- oms-ma: every component at one communication step -->
+            <oms:FixedStepMaster description="oms-ma"
+                                 stepSize="2e-2" relativeTolerance="1e-4" />
+          </oms:SimulationInformation>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+class TestOmSimulator:
+    def test_the_root_step_is_edited_once_for_every_component(self, tmp_path: Path) -> None:
+        config = tmp_path / "SystemStructure.ssd"
+        config.write_text(OMS_SSD)
+        step = Fraction(3, 100)
+        (edit,) = write_steps(str(config), {"A": step, "B": step}, str(tmp_path / "fixed.ssd"))
+        fixed = (tmp_path / "fixed.ssd").read_text()
+        assert fixed == OMS_SSD.replace('stepSize="2e-2"', 'stepSize="3e-2"')
+        assert (edit.model, edit.attribute, edit.before, edit.after) == (
+            "A, B",
+            "stepSize",
+            "2e-2",
+            "3e-2",
+        )
+        assert edit.where.line == 23  # the `oms:FixedStepMaster` element
+        assert config.read_text() == OMS_SSD
+
+    def test_changing_it_for_one_component_only_is_refused(self, tmp_path: Path) -> None:
+        config = tmp_path / "SystemStructure.ssd"
+        config.write_text(OMS_SSD)
+        with pytest.raises(LoadError) as caught:
+            write_steps(str(config), {"A": Fraction(3, 100)}, str(tmp_path / "fixed.ssd"))
+        (d,) = caught.value.diagnostics
+        assert d.code == "E219"
+        assert "the step of `A` is one attribute with the step of `B`" in d.message
+        assert not (tmp_path / "fixed.ssd").exists()
+
+    def test_two_steps_for_one_attribute_are_refused(self, tmp_path: Path) -> None:
+        config = tmp_path / "SystemStructure.ssd"
+        config.write_text(OMS_SSD)
+        with pytest.raises(LoadError) as caught:
+            write_steps(
+                str(config),
+                {"A": Fraction(3, 100), "B": Fraction(4, 100)},
+                str(tmp_path / "fixed.ssd"),
+            )
+        assert "take their step from one attribute" in caught.value.diagnostics[0].message

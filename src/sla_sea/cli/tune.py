@@ -174,8 +174,8 @@ def _summary(args: argparse.Namespace, sla: Any, result: Any) -> list[str]:
         members = result.members.get(model, (model,))
         what = _decision(sources.get(model, model), members) if len(members) > 1 else model
         lines.append(f"{what}: {old} {unit} -> {new} {unit}")
-        for member in members:
-            lines.extend(_latencies(result.before, result.report, member, unit))
+        moved = (ln for m in members for ln in _latencies(result.before, result.report, m, unit))
+        lines.extend(dict.fromkeys(moved))
         if tuning.master == "fmpy":
             from sla_sea.importers.units import PER_SECOND  # noqa: PLC0415
 
@@ -219,7 +219,11 @@ def _report(args: argparse.Namespace, sla: Any, result: Any) -> int:
     err(f"{result.status}: {proven}; {stats}; verified by the checker\n")
     if result.message:
         err(f"note: {result.message}\n")
-    changed = ", ".join(f"{m} {a} -> {b}" for m, a, b in result.changes[:SHOWN])
+    changed = ", ".join(
+        f"{_decision('one step', result.members[m]) if len(result.members.get(m, ())) > 1 else m}"
+        f" {a} -> {b}"
+        for m, a, b in result.changes[:SHOWN]
+    )
     if len(result.changes) > SHOWN:
         changed += f" and {len(result.changes) - SHOWN} more"
     header = (

@@ -24,7 +24,7 @@ import io
 import os
 import zipfile
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 
 from sla_sea.atomic import write_atomic
@@ -98,6 +98,7 @@ def plan(
     splices: dict[tuple[int, int], tuple[str, StepEdit]] = {}
     for model, value in seconds.items():
         start, end, text, edit = _one(structure, at, data, model, value)
+        _whole(structure, model, seconds)
         first = splices.get((start, end))
         if first is not None and first[0] != text:
             raise _fail(
@@ -108,11 +109,35 @@ def plan(
                 "shared step",
                 f"give `{model}` a step of its own in the configuration",
             )
+        if first is not None:  # one attribute, the step of several simulators
+            edit = replace(first[1], model=f"{first[1].model}, {model}")
         splices[(start, end)] = (text, edit)
     out = data
     for (start, end), (text, _edit) in sorted(splices.items(), reverse=True):
         out = out[:start] + text.encode("ascii") + out[end:]
     return out, tuple(edit for _, edit in sorted(splices.values(), key=lambda x: x[1].model))
+
+
+def _whole(structure: Structure, model: str, seconds: Mapping[str, Fraction]) -> None:
+    """A step written once for several SSP components changes only with all of them."""
+    component = structure.component(model)
+    timing = component.period if component is not None else None
+    if structure.format != "ssp" or timing is None:
+        return
+    left = [
+        c.name
+        for c in structure.components
+        if c.period is not None and c.period.span == timing.span and c.name not in seconds
+    ]
+    if left:
+        raise _fail(
+            "E219",
+            f"the step of `{model}` is one attribute with the step of"
+            f" {', '.join(f'`{n}`' for n in left)}: changing it changes theirs",
+            timing.span,
+            "shared step",
+            f"give every simulator that shares it the same step, or `{model}` a step of its own",
+        )
 
 
 def _one(

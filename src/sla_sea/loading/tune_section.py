@@ -201,7 +201,7 @@ class _TuneReader:
             )
         if steps.shared:
             every = tuple(c.name for c in written.components)
-            return "shared", every, f"{steps.master}'s one step for every component"
+            return "shared", every, "FMPy's one `step_size`"
         component = written.component(name)
         assert component is not None  # an imported model is a component of the file
         if written.format == "osp":
