@@ -145,10 +145,12 @@ def _rule_line(sla: Any) -> str:
     from sla_sea.importers.units import show  # noqa: PLC0415
 
     tuning = sla.tuning
+    # `libcosim (the default for OSP-IS)`: the master is named, and why it is that one.
+    name = sla.execution.label if sla.execution is not None else tuning.master
     if tuning.master == "fmpy":
-        return "under fmpy, one step for every component"
+        return f"under {name}, one step for every component"
     base = f", base step {show(tuning.base)}" if tuning.base is not None else ""
-    return f"under {tuning.master}{base}"
+    return f"under {name}{base}"
 
 
 def _decision(source: str, members: tuple[str, ...]) -> str:
