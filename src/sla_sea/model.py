@@ -31,9 +31,8 @@ TIME_UNITS: tuple[str, ...] = ("s", "ms", "us", "ns")
 #: Ticks per second for each time unit (a trace's ``t`` column is in seconds).
 TICKS_PER_SECOND: dict[str, int] = {"s": 1, "ms": 1_000, "us": 1_000_000, "ns": 1_000_000_000}
 
-#: How values cross between processors (``docs/semantics.md``): at every step of the
-#: consumer (the paper's SEA), or only at step boundaries common to both processors
-#: (libcosim's fixed-step algorithm).
+#: How values cross between processors (``docs/semantics.md``): at every step of the consumer
+#: (the paper's SEA), or only at step boundaries common to both (libcosim's fixed step).
 EXCHANGES: tuple[str, ...] = ("every-step", "common-steps")
 
 
