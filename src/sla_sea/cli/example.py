@@ -45,6 +45,10 @@ EXAMPLES: dict[str, tuple[str, str]] = {
         "one SSP file whose constraint holds under Ecos and FMPy and fails under libcosim",
         "sla-check {dir}/model.yaml --master ecos",
     ),
+    "tune-steps": (
+        "an OSP-IS system that fails under libcosim, and the step sizes that fix it",
+        "sla allocate {dir}/model.yaml --tune-steps --config-out fixed.xml",
+    ),
     "rrosace-fmi": (
         "builds R-ROSACE's FMUs with pythonfmu (needs `rrosace` beside it: `sla example all`)",
         "python {dir}/build_fmus.py fmus",
