@@ -54,7 +54,7 @@ TRIGGERS: dict[str, tuple[str, str | None, LoadLimits]] = {
     ),
     "E111": ("", None, LoadLimits()),
     "E112": (_M + "models: {A: {period: 10}}\n---\nsla: y\n", None, LoadLimits()),
-    "E113": (_M + "models: {A-1: {period: 10}}\n", None, LoadLimits()),
+    "E113": (_M + "models: {'': {period: 10}}\n", None, LoadLimits()),
     "E114": (
         _ABF + "constraints:\n  - {name: c, latency: A -> B, max: 10}\n"
         "  - {name: c, latency: A -> B, max: 20}\n",
@@ -239,7 +239,8 @@ TRIGGERS.update(
             "sea: s\nexchange: common-steps\nprocessors: {lp1: [A], lp2: [B]}\n",
             LoadLimits(),
         ),
-        "W404": (_STRUCT.format(file="SystemStructure.ssd"), _AB_SEA, LoadLimits()),
+        # The loader's (and `sla import`'s): a report says W407 for the same input.
+        "W404": (_STRUCT.format(file="SystemStructure.ssd"), None, LoadLimits()),
         "W406": (
             _STRUCT.format(file="OspSystemStructure.xml"),
             "sea: s\nprocessors: {lp1: [A]}\n",
@@ -280,7 +281,7 @@ def diagnostics_for(code: str, tmp_path: FsPath) -> tuple[Diagnostic, ...]:
         else:
             sla = load_sla_text(model, "model.yaml", limits=limits)
         if mapping is None:
-            return ()
+            return sla.warnings
         sea = load_sea_text(mapping, sla, "mapping.yaml", limits=limits)
     except LoadError as exc:
         return exc.diagnostics

@@ -200,7 +200,7 @@ class TestReaders:
         path = _ssp(tmp_path, _NESTED, {"resources/src.fmu": _fmu(_FMU2)})
         s = read_structure(path)
         assert [c.name for c in s.components] == ["src", "sub.dst"]
-        assert [c.label for c in s.connections] == ["src.y -> sub.dst.u"]
+        assert [c.label for c in s.connections] == ['src.y -> "sub.dst".u']
         assert s.components[0].fmu_period is not None
         assert s.components[0].fmu_period.seconds * 1000 == 25
         assert any("parameter `sub.dst.k`" in i for i in s.ignored)
@@ -386,7 +386,7 @@ class TestThirdPartyConstructs:
             "</ScalarConnection><SumConnection/></VariableConnections></OspSystemStructure>"
         )
         s = read_structure(tmp_path / "OspSystemStructure.xml")
-        assert [c.label for c in s.connections] == ["a.y[1] -> b.u[1]"]
+        assert [c.label for c in s.connections] == ['a."y[1]" -> b."u[1]"']
         assert [w.code for w in s.warnings] == ["W402", "W402"]
 
     def test_undeclared_prefix_is_read_with_a_warning(self, tmp_path: FsPath) -> None:
@@ -492,7 +492,7 @@ class TestStructureKey:
             ("b.1", 20, 5, ("z",)),
             ("c", 20, 0, ()),
         ]
-        assert [d.label for d in sla.dataflows] == ["a.y -> b.1.u", "b.1.z -> c.i"]
+        assert [d.label for d in sla.dataflows] == ['a.y -> "b.1".u', '"b.1".z -> c.i']
         assert sla.constraints[0].path.label == 'a.y -> "b.1".u'  # type: ignore[union-attr]
 
     def test_missing_period_names_the_options(self, tmp_path: FsPath) -> None:

@@ -459,12 +459,30 @@ class TestModels:
         d = only(errors(self.model("[10]")), "E104")
         assert d.message == "model `A` must be a mapping, not a list"
 
-    def test_invalid_model_name(self) -> None:
-        """Names with `-` or spaces are refused, with the naming rule."""
-        text = self.model("{period: 10}", name="vz-filter")
+    def test_any_text_is_a_model_name(self) -> None:
+        """`vz-filter`, `DP Controller` and `Sub.C` are names, as a configuration may spell
+        them; a path writes them in double quotes, and unquoted is E203 with the fix."""
+        text = (
+            "sla: x\ntime_unit: ms\nmodels:\n  vz-filter: {period: 10, outputs: [y]}\n"
+            "  'DP Controller': {period: 10, inputs: ['p.e']}\n"
+            "dataflows: ['\"vz-filter\".y -> \"DP Controller\".\"p.e\"']\n"
+        )
+        sla = load_sla_text(text, MODEL)
+        assert sla.model_names == ("vz-filter", "DP Controller")
+        assert [d.label for d in sla.dataflows] == ['"vz-filter".y -> "DP Controller"."p.e"']
+        bad = text.replace('"vz-filter".y', "vz-filter.y")
+        d = only(errors(bad), "E203")
+        assert d.message == '`vz-filter.y -> "DP Controller"."p.e"` is not a dataflow'
+        assert d.help == (
+            'a name that is not an identifier is written in double quotes: `"vz-filter".y`'
+        )
+
+    def test_empty_model_name(self) -> None:
+        """An empty name is refused: nothing could name the model."""
+        text = self.model("{period: 10}", name="''")
         d = only(errors(text), "E113")
         assert where(d) == (MODEL, 4, 3)
-        assert d.message == "model name `vz-filter` is not a valid name"
+        assert d.message == "model name is empty"
 
     def test_yaml11_boolean_name(self) -> None:
         """A model called `on` must be quoted: YAML 1.1 reads it as a boolean."""
@@ -501,9 +519,15 @@ class TestModels:
         assert d.message == "port `x` of `A` is both an input and an output"
 
     def test_invalid_port_name(self) -> None:
-        """Port names follow the naming rule."""
-        d = only(errors(self.model("{period: 10, outputs: [1st]}")), "E113")
-        assert d.message == "port name `1st` is not a valid name"
+        """A port name with a line break or a control character is refused: no report shows
+        it on a line; a number is a number to YAML until quoted."""
+        d = only(errors(self.model('{period: 10, outputs: ["a\\nb"]}')), "E113")
+        assert d.message == "port name contains the character U+000A, which no report can show"
+        d = only(errors(self.model("{period: 10, outputs: [12]}")), "E104")
+        assert d.message == "port name `12` is read as the integer `12` by YAML"
+        assert d.help == "quote the name: `'12'`"
+        sla = load_sla_text(self.model("{period: 10, outputs: [1st, '12']}"), MODEL)
+        assert sla.model("A").output_names == ("1st", "12")
 
     def test_ports_must_be_a_list(self) -> None:
         """`outputs: t` is a type error with the list form as fix."""

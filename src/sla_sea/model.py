@@ -20,6 +20,7 @@ from types import MappingProxyType
 from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic
+from sla_sea.names import endpoint, quote
 from sla_sea.source import Span
 
 #: A value a port holds before its producer first runs (``docs/semantics.md`` section 4).
@@ -82,8 +83,9 @@ class Dataflow:
 
     @property
     def label(self) -> str:
-        """The canonical text form, ``producer.port -> consumer.port``."""
-        return f"{self.producer}.{self.output} -> {self.consumer}.{self.input}"
+        """The canonical text form, ``producer.port -> consumer.port`` (names quoted as
+        paths need: ``"Sub.C".u``)."""
+        return f"{endpoint(self.producer, self.output)} -> {endpoint(self.consumer, self.input)}"
 
     def __str__(self) -> str:
         return self.label
@@ -120,9 +122,9 @@ class Path:
         """The path as written, else ``A -> B -> C`` (see :meth:`full_label` for ports)."""
         if self.text is not None:
             return self.text
-        parts = [self.hops[0].producer]
+        parts = [quote(self.hops[0].producer)]
         for hop in self.hops:
-            parts.append(hop.consumer)
+            parts.append(quote(hop.consumer))
         return " -> ".join(parts)
 
     @property
@@ -147,14 +149,14 @@ def path_name(
     inside the path (``both``) cannot be told apart in that form: the name is
     then the list form, ``[A.t -> B.x, B.y -> C.b]``.
     """
-    parts = [hops[0].producer]
+    parts = [quote(hops[0].producer)]
     for i, hop in enumerate(hops):
         if not parallel(hop):
-            parts.append(hop.consumer)
+            parts.append(quote(hop.consumer))
         elif i < len(hops) - 1 and both(hop.consumer, hop.input):
             return "[" + ", ".join(h.label for h in hops) + "]"
         else:
-            parts.append(f"{hop.consumer}.{hop.input}")
+            parts.append(endpoint(hop.consumer, hop.input))
     return " -> ".join(parts)
 
 

@@ -108,13 +108,13 @@ def check(
         if opts.verify_help
         else None
     )
-    # The importer already warned (W404) about a configuration's unconnected inputs.
-    imported = {d.span for d in sla.warnings if d.code == "W404"}
+    # A configuration's unconnected input (the importer's W404) is the SLA's W407, at the
+    # same connector: one warning for it, whether `structure:` or `sla import` loaded it.
     diagnostics = [
         *limits,
-        *sla.warnings,
+        *(d for d in sla.warnings if d.code != "W404"),
         *exchange_warnings(sla, sea),
-        *(d for d in port_warnings(sla) if d.code != "W407" or d.span not in imported),
+        *port_warnings(sla),
     ]
     for r in results:
         diagnostics.extend(explain(sla, sea, r, vetter=vetter))

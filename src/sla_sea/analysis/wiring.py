@@ -13,6 +13,7 @@ from collections.abc import Iterator
 
 from sla_sea.diagnostics import Diagnostic, Label, Severity
 from sla_sea.model import Sla
+from sla_sea.names import endpoint
 
 
 def port_warnings(sla: Sla) -> Iterator[Diagnostic]:
@@ -20,13 +21,14 @@ def port_warnings(sla: Sla) -> Iterator[Diagnostic]:
     for m in sla.models:
         for port in m.inputs:
             if sla.feeding(m.name, port.name) is None:
+                here = endpoint(m.name, port.name)
                 yield Diagnostic(
                     code="W407",
-                    message=f"input `{m.name}.{port.name}` is fed by no dataflow",
+                    message=f"input `{here}` is fed by no dataflow",
                     severity=Severity.WARNING,
                     primary=Label(port.span, "unconnected input") if port.span else None,
-                    notes=(f"nothing in the SLA gives `{m.name}.{port.name}` a value",),
-                    help=f"add a dataflow `<model>.<output> -> {m.name}.{port.name}`, or remove"
+                    notes=(f"nothing in the SLA gives `{here}` a value",),
+                    help=f"add a dataflow `<model>.<output> -> {here}`, or remove"
                     " the port",
                 )
         read = {d.output for d in sla.outputs_of(m.name)}
@@ -34,11 +36,12 @@ def port_warnings(sla: Sla) -> Iterator[Diagnostic]:
             continue
         for port in m.outputs:
             if port.name not in read:
+                here = endpoint(m.name, port.name)
                 yield Diagnostic(
                     code="W408",
-                    message=f"output `{m.name}.{port.name}` is read by no dataflow",
+                    message=f"output `{here}` is read by no dataflow",
                     severity=Severity.WARNING,
                     primary=Label(port.span, "unread output") if port.span else None,
-                    help=f"add a dataflow `{m.name}.{port.name} -> <model>.<input>`, or remove"
+                    help=f"add a dataflow `{here} -> <model>.<input>`, or remove"
                     " the port",
                 )

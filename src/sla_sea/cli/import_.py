@@ -58,7 +58,9 @@ def run(args: argparse.Namespace) -> int:
     if args.verbose:
         for item in structure.ignored:
             sys.stderr.write(f"ignored: {item}\n")
-    name = args.name or _ident(FsPath(args.config).stem)
+    config = FsPath(args.config)
+    # The SLA's name is the file's as spelt; a stem of blanks is no name (`sla:` refuses it).
+    name = args.name or (config.stem if config.stem.strip() else config.name)
     try:
         write_atomic(args.output, model_yaml(structure, unit, timed, name))
         if args.mapping_out:
@@ -73,7 +75,3 @@ def run(args: argparse.Namespace) -> int:
     )
     return 0
 
-
-def _ident(stem: str) -> str:
-    text = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in stem)
-    return text if text and not text[0].isdigit() else f"_{text}"

@@ -14,11 +14,19 @@ from fractions import Fraction
 from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic, Label, LoadError, Severity
-from sla_sea.importers.structure import Component, Connection, Connector, Structure, Timing
+from sla_sea.importers.structure import (
+    Component,
+    Connection,
+    Connector,
+    Structure,
+    Timing,
+    flat_name,
+)
 from sla_sea.importers.units import parse_seconds
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
 from sla_sea.loading.suggest import did_you_mean
+from sla_sea.names import endpoint, problem
 from sla_sea.source import Span
 
 #: FMI 2 / SSP 1 type names and their FMI 3 / SSP 2 spellings, for the mismatch warning.
@@ -101,8 +109,69 @@ class Builder:
         self.ports: dict[str, dict[str, Connector]] = {}
         self.connections: list[Connection] = []
         self.fed: dict[tuple[str, str], Connection] = {}
+        #: Flat name -> (enclosing system's flat name, own name, element kind, span).
+        self.claimed: dict[str, tuple[str, str, str, Span]] = {}
+        #: Elements and (element, variable) refused for their names: connections naming
+        #: them are not reported again.
+        self.refused: set[str | tuple[str, str]] = set()
+
+    def valid_name(self, name: str, what: str, span: Span) -> bool:
+        """Whether ``name`` can name a model or port (E113 if not: empty, a line break...)."""
+        why = problem(name)
+        if why is not None:
+            self.report.error(
+                "E113",
+                f"{what} {why}",
+                span,
+                "invalid name",
+                help="a name is any text without line breaks or control characters",
+            )
+        return why is None
+
+    def claim(self, system: str, name: str, kind: str, span: Span) -> str | None:
+        """The flat name of the element ``name`` (a ``kind``) of ``system``; None if refused.
+
+        Every element of every nested system claims its flat name (:func:`flat_name`),
+        so that two elements that flatten to one name are refused (E114), both named.
+        """
+        flat = flat_name(system, name)
+        if not self.valid_name(name, f"the name of a {kind}", span):
+            self.refused.add(flat)
+            return None
+        first = self.claimed.get(flat)
+        if first is None:
+            self.claimed[flat] = (system, name, kind, span)
+            return flat
+        self.refused.add(flat)  # what connections to it say follows from this clash
+        if first[0] == system:
+            message = f"two elements of {_system(system)} are called `{name}`"
+        else:
+            message = (
+                f"the {kind} `{name}` of {_system(system)} and the {first[2]} `{first[1]}` of"
+                f" {_system(first[0])} are both `{flat}` once nested systems are flattened"
+            )
+        self.report.error(
+            "E114",
+            message,
+            span,
+            "declared again here",
+            secondary=[Label(first[3], "first declared here")],
+            help="rename one of them: the model of a nested element is named by its systems'"
+            " names and its own, joined with `.`",
+        )
+        return None
 
     def add(self, component: Component, *, ports_known: bool = True) -> None:
+        if not self.valid_name(component.name, "the name of a component", component.span):
+            self.refused.add(component.name)
+            return
+        kept = []
+        for c in component.connectors:
+            if self.valid_name(c.name, f"a variable name of `{component.name}`", c.span):
+                kept.append(c)
+            else:
+                self.refused.add((component.name, c.name))
+        component = replace(component, connectors=tuple(kept))
         first = self.components.get(component.name)
         if first is not None:
             self.report.error(
@@ -120,6 +189,8 @@ class Builder:
             self.inferred.add(component.name)
 
     def _connector(self, end: End, kind: str | None) -> Connector | None:
+        if end.element in self.refused or (end.element, end.connector) in self.refused:
+            return None  # its name is refused, and reported
         ports = self.ports.get(end.element)
         if ports is None:
             self.report.error(
@@ -132,6 +203,9 @@ class Builder:
             return None
         found = ports.get(end.connector)
         if found is None and end.element in self.inferred and kind is not None:
+            if not self.valid_name(end.connector, f"a variable name of `{end.element}`", end.span):
+                self.refused.add((end.element, end.connector))
+                return None
             found = Connector(end.connector, kind, None, end.span)  # type: ignore[arg-type]
             ports[end.connector] = found
         if found is None:
@@ -164,7 +238,8 @@ class Builder:
             kind = ca.kind if ca.kind != "output" else cb.kind
             self.report.error(
                 "E204",
-                f"connection `{a.element}.{a.connector} -> {b.element}.{b.connector}` joins"
+                f"connection `{endpoint(a.element, a.connector)} ->"
+                f" {endpoint(b.element, b.connector)}` joins"
                 f" {ca.kind} to {cb.kind}",
                 wrong.span,
                 f"{kind} here",
@@ -176,7 +251,7 @@ class Builder:
         if first is not None:
             self.report.error(
                 "E206",
-                f"input `{b.element}.{b.connector}` is fed by two connections",
+                f"input `{endpoint(b.element, b.connector)}` is fed by two connections",
                 span,
                 "second connection",
                 secondary=[Label(first.span, "first connection")],
@@ -210,7 +285,7 @@ class Builder:
                         self.warnings.append(
                             warning(
                                 "W404",
-                                f"input `{name}.{c.name}` is not connected",
+                                f"input `{endpoint(name, c.name)}` is not connected",
                                 c.span,
                                 "unconnected",
                                 "connect it, or ignore this if its start value is meant",
@@ -227,6 +302,11 @@ class Builder:
             base_step=base_step,
             exchange="common-steps" if exchange == "common-steps" else "every-step",
         )
+
+
+def _system(flat: str) -> str:
+    """How a message names a system by its flat name: ``system `Sub```, the root system."""
+    return f"system `{flat}`" if flat else "the root system"
 
 
 def _article(word: str | None) -> str:

@@ -1,7 +1,7 @@
 """SSP 1.0/2.0 ``.ssd`` (standalone or in an ``.ssp`` zip): components and connections.
 
 Nested systems are flattened: a component ``C`` of the nested system ``Sub``
-becomes the model ``Sub.C``. Connections that pass through a system's own
+becomes the model ``Sub.C`` (``structure.flat_name``). Connections that pass through a system's own
 connectors or a signal dictionary are followed to the components at both ends,
 so each SLA dataflow joins two components. Parameters, geometry and
 annotations other than the timing annotation are ignored (listed, never
@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from sla_sea.importers.checks import Builder, End, time_value, unknown_construct, warning
 from sla_sea.importers.fmu import FmuInfo
-from sla_sea.importers.structure import Component, Connector, Structure, Timing
+from sla_sea.importers.structure import Component, Connector, Structure, Timing, flat_name
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
 from sla_sea.source import Span
@@ -111,9 +111,9 @@ class _Ctx:
     fmus: FmuReader
 
 
-def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
+def _system(system: Element, here: str, ctx: _Ctx) -> None:
+    """Read ``system``, whose flat name is ``here`` (``""`` for the root)."""
     b, g, base, fmus = ctx.b, ctx.g, ctx.base, ctx.fmus
-    here = prefix.rstrip(".")
     for conn in _children(system, "Connectors"):
         if conn.get("kind") not in (*_PORT_KINDS, *_PARAMETER_KINDS):
             b.warnings.append(
@@ -121,12 +121,16 @@ def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
             )
     for element in _children(system, "Elements"):
         name = element.get("name") or ""
-        if element.tag == "Component":
-            _component(element, prefix + name, b, base, fmus)
-        elif element.tag == "System":
-            _system(element, prefix + name + ".", ctx)
+        if element.tag in ("Component", "System"):
+            flat = b.claim(here, name, element.tag.lower(), element.span)
+            if flat is None:
+                continue
+            if element.tag == "Component":
+                _component(element, flat, b, base, fmus)
+            else:
+                _system(element, flat, ctx)
         elif element.tag == "SignalDictionaryReference":
-            b.ignored.append(f"signal dictionary reference `{prefix}{name}`")
+            b.ignored.append(f"signal dictionary reference `{flat_name(here, name)}`")
         else:
             b.warnings.append(
                 unknown_construct(element, f"the elements of `{here or 'the system'}`")
@@ -151,11 +155,11 @@ def _system(system: Element, prefix: str, ctx: _Ctx) -> None:
             if element_name is None:
                 ends.append(("sys", here, connector))
             elif kinds.get(element_name) == "System":
-                ends.append(("sys", prefix + element_name, connector))
+                ends.append(("sys", flat_name(here, element_name), connector))
             elif kinds.get(element_name) == "SignalDictionaryReference":
-                ends.append(("dict", prefix + dictionaries[element_name], connector))
+                ends.append(("dict", flat_name(here, dictionaries[element_name]), connector))
             else:
-                ends.append(("comp", prefix + element_name, connector))
+                ends.append(("comp", flat_name(here, element_name), connector))
         g.edges.setdefault(ends[0], []).append((ends[1], conn.span))
         g.order.append((ends[0], ends[1], conn.span))
     for child in system.children:

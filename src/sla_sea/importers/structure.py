@@ -14,9 +14,21 @@ from fractions import Fraction
 from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 Kind = Literal["input", "output"]
+
+
+def flat_name(system: str, name: str) -> str:
+    """The model name of element ``name`` of the nested system whose flat name is ``system``.
+
+    The one flattening rule of both routes (``sla import`` and ``structure:``): the
+    names joined with ``.``, as OMSimulator writes a nested element (``Sub.C``), each
+    name kept as spelt. A root element named ``Sub.C`` then has the name of ``C`` in
+    ``Sub``: :meth:`~sla_sea.importers.checks.Builder.claim` refuses that clash (E114).
+    """
+    return f"{system}.{name}" if system else name
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,7 +88,7 @@ class Connection:
 
     @property
     def label(self) -> str:
-        return f"{self.start}.{self.output} -> {self.end}.{self.input}"
+        return f"{endpoint(self.start, self.output)} -> {endpoint(self.end, self.input)}"
 
 
 @dataclass(frozen=True, slots=True)

@@ -10,26 +10,18 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Final
 
-from sla_sea.loading.fields import NAME
 from sla_sea.loading.reporter import names
 from sla_sea.loading.suggest import Suggester
 from sla_sea.model import Dataflow, Sla
+from sla_sea.names import PLAIN, QUOTED, endpoint, unquote
 from sla_sea.source import Span
 
-#: A name, or any text in double quotes (names from a configuration: `"Sub.C".y`).
-_TOKEN: Final = rf'(?:{NAME}|"[^"]+")'
+#: A name as a path writes it: plain, or in double quotes (`"Sub.C".y`, `"a""b"`).
+_TOKEN: Final = rf"(?:{PLAIN}|{QUOTED})"
 _ENDPOINT_RE: Final = re.compile(rf"({_TOKEN})(?:\.({_TOKEN}))?\Z")
 #: The common, well-formed dataflow in one match (a large model has tens of thousands).
-DATAFLOW_RE: Final = re.compile(rf"(\s*)({NAME})\.({NAME})\s*->(\s*)({NAME})\.({NAME})\s*\Z")
+DATAFLOW_RE: Final = re.compile(rf"(\s*)({PLAIN})\.({PLAIN})\s*->(\s*)({PLAIN})\.({PLAIN})\s*\Z")
 _ARROW: Final = "->"
-
-
-_PLAIN_RE: Final = re.compile(rf"{NAME}\Z")
-
-
-def _quoted(name: str) -> str:
-    """A name as a path writes it: in double quotes unless it is a plain identifier."""
-    return name if _PLAIN_RE.match(name) else f'"{name}"'
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,13 +34,53 @@ class Endpoint:
     end: int
 
 
+def _steps(text: str) -> list[tuple[int, int]] | tuple[int, int, str]:
+    """The ``(start, stop)`` of each ``->``-separated step; an arrow in quotes is a name's."""
+    steps: list[tuple[int, int]] = []
+    start, opened, i = 0, -1, 0
+    while i < len(text):
+        if text[i] == '"':
+            # A doubled quote inside a name closes and reopens: the toggle stays right.
+            opened = i if opened < 0 else -1
+        elif opened < 0 and text.startswith(_ARROW, i):
+            steps.append((start, i))
+            start = i + len(_ARROW)
+            i = start
+            continue
+        i += 1
+    if opened >= 0:
+        return (opened, len(text), "a quoted name is not closed")
+    steps.append((start, len(text)))
+    return steps
+
+
+def quoting_hint(token: str, models: Mapping[str, ModelInfo]) -> str | None:
+    """How a step that is no token (``DP Controller.y``) is written, if it names a known
+    model (and port) once its names are quoted."""
+    token = token.strip()
+    if '"' in token:
+        return None
+    splits: list[tuple[str, str | None]] = [(token, None)]
+    splits += [(token[:i], token[i + 1 :]) for i, ch in enumerate(token) if ch == "." and i > 0]
+    for model, port in splits:
+        info = models.get(model)
+        if info is None:
+            continue
+        if port is None or port in (info.inputs or {}) or port in (info.outputs or {}):
+            return (
+                "a name that is not an identifier is written in double quotes:"
+                f" `{endpoint(model, port)}`"
+            )
+    return None
+
+
 def endpoints(text: str) -> list[Endpoint] | tuple[int, int, str]:
     """The ``->``-separated tokens of ``text``, or (start, end, problem) for a bad one."""
+    steps = _steps(text)
+    if isinstance(steps, tuple):
+        return steps
     result: list[Endpoint] = []
-    pos = 0
-    while True:
-        arrow = text.find(_ARROW, pos)
-        stop = len(text) if arrow < 0 else arrow
+    for pos, stop in steps:
         raw = text[pos:stop]
         token = raw.strip()
         start = pos + (len(raw) - len(raw.lstrip()))
@@ -57,11 +89,9 @@ def endpoints(text: str) -> list[Endpoint] | tuple[int, int, str]:
         match = _ENDPOINT_RE.match(token)
         if match is None:
             return (start, start + len(token), f"`{token}` is not `model` or `model.port`")
-        port = match[2].strip('"') if match[2] else None
-        result.append(Endpoint(match[1].strip('"'), port, start, start + len(token)))
-        if arrow < 0:
-            return result
-        pos = arrow + len(_ARROW)
+        port = unquote(match[2]) if match[2] else None
+        result.append(Endpoint(unquote(match[1]), port, start, start + len(token)))
+    return result
 
 
 @dataclass(slots=True)
@@ -119,7 +149,7 @@ Locate = Callable[[int, int], Span]
 
 
 def _ep(model: str, port: str | None) -> str:
-    return model if port is None else f"{model}.{port}"
+    return endpoint(model, port)
 
 
 def port_list(prefix: str, ports: Mapping[str, object] | None, suffix: str) -> str:

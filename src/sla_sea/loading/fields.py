@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping, Sequence
 from typing import Final
 
@@ -11,14 +10,13 @@ from sla_sea.loading.reporter import Reporter, code, names
 from sla_sea.loading.suggest import closest, did_you_mean
 from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, YSeq, kind_name
 from sla_sea.model import TIME_UNITS
+from sla_sea.names import problem
 from sla_sea.source import Span
 
-#: The grammar of model and port names; ``paths`` builds its token patterns on it.
-NAME: Final = r"[A-Za-z_][A-Za-z0-9_]*"
-_NAME_RE: Final = re.compile(rf"{NAME}\Z")
-_NAME_HELP: Final = "names start with a letter or `_` and contain only letters, digits and `_`"
-#: YAML 1.1 reads these plain words as booleans or null (PyYAML's resolver).
-_YAML11_WORDS: Final = frozenset({"yes", "no", "on", "off", "true", "false", "null", "~", ""})
+_NAME_HELP: Final = (
+    "a name is any text without line breaks or control characters; in a path, a name"
+    " that is not an identifier is written in double quotes"
+)
 #: How each key is written, for "missing" and "wrong type" hints.
 EXAMPLES: Final = {
     "sla": "sla: my_simulation",
@@ -179,14 +177,31 @@ class Reader:
         return None
 
     def name(self, node: YNode, what: str) -> str | None:
-        """A model or port name: a string matching ``[A-Za-z_][A-Za-z0-9_]*``."""
-        if (
-            isinstance(node, YScalar)
-            and node.tag in ("bool", "null")
-            and node.plain
-            and node.text.lower() in _YAML11_WORDS
-            and _NAME_RE.match(node.text)
-        ):
+        """A model or port name: any string :func:`sla_sea.names.problem` accepts.
+
+        Names keep any spelling (``Sub.C``, ``thrust[1]``, ``DP Controller``), as a
+        configuration may. Refused: a scalar YAML reads as another type (``on``,
+        ``null``, ``12``: quoting it makes it a name), and empty names or names with
+        line breaks or control characters, which no report can show.
+        """
+        if isinstance(node, YScalar) and node.tag == "str":
+            why = problem(node.text)
+            if why is None:
+                return node.text
+            self.report.error(
+                "E113",
+                f"{what} {why}",
+                node.span,
+                "invalid name",
+                help=_NAME_HELP,
+            )
+            return None
+        if isinstance(node, YScalar) and node.tag in ("bool", "null", "int", "float"):
+            if not node.text:
+                self.report.error(
+                    "E113", f"{what} is empty", node.span, "invalid name", help=_NAME_HELP
+                )
+                return None
             self.report.error(
                 "E104",
                 f"{what} `{node.text}` is read as {kind_name(node)} by YAML",
@@ -195,23 +210,11 @@ class Reader:
                 help=f"quote the name: `'{node.text}'`",
             )
             return None
-        if not isinstance(node, YScalar) or node.tag not in ("str", "int", "float", "null"):
-            self.report.error(
-                "E104",
-                f"{what} must be a name, not {kind_name(node)}",
-                node.span,
-                "expected a name",
-                help=_NAME_HELP,
-            )
-            return None
-        if node.tag == "str" and _NAME_RE.match(node.text):
-            return node.text
-        shown = node.text if node.text else ""
         self.report.error(
-            "E113",
-            f"{what} `{shown}` is not a valid name" if shown else f"{what} is empty",
+            "E104",
+            f"{what} must be a name, not {kind_name(node)}",
             node.span,
-            "invalid name",
+            "expected a name",
             help=_NAME_HELP,
         )
         return None

@@ -8,14 +8,15 @@ from sla_sea.loading.endpoints import (
     Locate,
     ModelInfo,
     _ep,
-    _quoted,
     endpoints,
     port_list,
+    quoting_hint,
 )
 from sla_sea.loading.reporter import Reporter, names
 from sla_sea.loading.suggest import closest, did_you_mean
 from sla_sea.loading.yamlnodes import YNode, YScalar, YSeq, kind_name
 from sla_sea.model import Dataflow, Path, path_name
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 
@@ -63,7 +64,8 @@ class PathReader:
                 f"invalid path `{text}`: {problem}",
                 locate(start, end),
                 "cannot read this step",
-                help="write models joined by `->`, e.g. `A -> B -> C`, with `model.port`"
+                help=quoting_hint(text[start:end], self.graph.models)
+                or "write models joined by `->`, e.g. `A -> B -> C`, with `model.port`"
                 " where a hop needs its ports",
             )
             return None
@@ -103,10 +105,7 @@ class PathReader:
             return None
         # Keep the user's spelling (normalised): it is the path's name in reports,
         # and its ports tell apart paths that differ only by a hop's dataflow.
-        written = " -> ".join(
-            f"{_quoted(ep.model)}.{_quoted(ep.port)}" if ep.port else _quoted(ep.model)
-            for ep in parsed
-        )
+        written = " -> ".join(endpoint(ep.model, ep.port) for ep in parsed)
         return Path(tuple(hops), span=whole, text=written)
 
     def _roles(
@@ -129,7 +128,7 @@ class PathReader:
             elif i == 0 and is_in:
                 self.report.error(
                     "E204",
-                    f"path starts at `{ep.model}.{ep.port}`, an input port",
+                    f"path starts at `{endpoint(ep.model, ep.port)}`, an input port",
                     span,
                     "input port",
                     help=f"name an output port of `{ep.model}`"
@@ -138,7 +137,7 @@ class PathReader:
             elif i == last and is_out:
                 self.report.error(
                     "E204",
-                    f"path ends at `{ep.model}.{ep.port}`, an output port",
+                    f"path ends at `{endpoint(ep.model, ep.port)}`, an output port",
                     span,
                     "output port",
                     help=f"name an input port of `{ep.model}`"
@@ -317,7 +316,7 @@ class PathReader:
             )
             return None
         a, b = parsed
-        label = f"{a.model}.{a.port} -> {b.model}.{b.port}"
+        label = f"{endpoint(a.model, a.port)} -> {endpoint(b.model, b.port)}"
         found = self.graph.by_label.get(label)
         if found is not None:
             return found

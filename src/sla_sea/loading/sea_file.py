@@ -142,7 +142,8 @@ class SeaLoader(Reader):
         return []
 
     def _processor(self, key: YNode, value: YNode) -> Processor | None:
-        name = self.string(key, "processor name")
+        # Any name a model may have: `sla import` names each processor after its component.
+        name = self.name(key, "processor name")
         if name is None:
             return None
         where = f"processor `{name}`"

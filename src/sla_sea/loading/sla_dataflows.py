@@ -9,6 +9,7 @@ from sla_sea.loading.endpoints import (
     DATAFLOW_RE,
     Endpoint,
     endpoints,
+    quoting_hint,
 )
 from sla_sea.loading.fields import EXAMPLES
 from sla_sea.loading.reporter import names
@@ -18,6 +19,7 @@ from sla_sea.loading.yamlnodes import YMap, YNode, YScalar, kind_name
 from sla_sea.model import (
     Dataflow,
 )
+from sla_sea.names import endpoint
 
 
 class DataflowsReader(SlaReader):
@@ -50,12 +52,17 @@ class DataflowsReader(SlaReader):
         parsed = endpoints(item.text)
         if isinstance(parsed, tuple) or len(parsed) != 2:
             span = item.sub_span(parsed[0], parsed[1]) if isinstance(parsed, tuple) else item.span
+            hint = (
+                quoting_hint(item.text[parsed[0] : parsed[1]], self.infos)
+                if isinstance(parsed, tuple)
+                else None
+            )
             self.report.error(
                 "E203",
                 f"`{item.text}` is not a dataflow",
                 span,
                 "expected `producer.port -> consumer.port`",
-                help=form,
+                help=hint or form,
             )
             return
         producer, consumer = parsed
@@ -67,14 +74,16 @@ class DataflowsReader(SlaReader):
                 )
                 direction = "output" if ep is producer else "input"
                 suggestion = (
-                    f"; e.g. `{ep.model}.{next(iter(ports))}`" if ports and len(ports) == 1 else ""
+                    f"; e.g. `{endpoint(ep.model, next(iter(ports)))}`"
+                    if ports and len(ports) == 1
+                    else ""
                 )
                 self.report.error(
                     "E203",
                     f"`{ep.model}` in dataflow `{item.text}` names no port",
                     item.sub_span(ep.start, ep.end),
                     "port missing",
-                    help=f"name the {direction} port: `{ep.model}.port`{suggestion}",
+                    help=f"name the {direction} port: `{endpoint(ep.model)}.port`{suggestion}",
                 )
                 self.graph.broken_pairs.add((producer.model, consumer.model))
                 return
@@ -111,7 +120,7 @@ class DataflowsReader(SlaReader):
                 "E206",
                 f"dataflow `{df.label}` is declared twice"
                 if same
-                else f"input `{df.consumer}.{df.input}` is fed by two dataflows",
+                else f"input `{endpoint(df.consumer, df.input)}` is fed by two dataflows",
                 item.span,
                 "declared again here" if same else "second dataflow",
                 secondary=[Label(first.span or item.span, "first declared here")],
@@ -147,7 +156,7 @@ class DataflowsReader(SlaReader):
         if ep.port in other:
             self.report.error(
                 "E204",
-                f"dataflow {'starts at' if produce else 'ends at'} `{ep.model}.{ep.port}`,"
+                f"dataflow {'starts at' if produce else 'ends at'} `{endpoint(ep.model, ep.port)}`,"
                 f" an {'input' if produce else 'output'} port",
                 span,
                 f"{'input' if produce else 'output'} port",

@@ -21,6 +21,7 @@ from sla_sea.model import (
     Port,
     Value,
 )
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 _MODEL_KEYS: Final = (
@@ -211,8 +212,8 @@ class ModelsReader(SlaReader):
             if parsed is None:
                 self.report.error(
                     "E216",
-                    f"initial value of `{model}.{port}` must be a number, a boolean or a list of"
-                    f" numbers, not {kind_name(value)}",
+                    f"initial value of `{endpoint(model, port)}` must be a number, a boolean or"
+                    f" a list of numbers, not {kind_name(value)}",
                     value.span,
                     "invalid initial value",
                     help=f"write e.g. `{port}: 0` or `{port}: [0.0, 0.0]`",
@@ -292,7 +293,8 @@ class ModelsReader(SlaReader):
                 if first is not None:
                     self.report.error(
                         "E127",
-                        f"port `{base.name}.{port}` is already declared by the configuration",
+                        f"port `{endpoint(base.name, port)}` is already declared by the"
+                        " configuration",
                         item.span,
                         "declared again here",
                         secondary=[Label(first.span, "declared here")] if first.span else [],

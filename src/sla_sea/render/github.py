@@ -64,7 +64,18 @@ def render(
     for o in outcomes:
         if o.report is None:
             n = len(o.errors)
-            lines.append(f"ERROR: {o.mapping_file}: {n} input error{'s' * (n != 1)}")
+            lines.append(log_line(f"ERROR: {o.mapping_file}: {n} input error{'s' * (n != 1)}"))
         else:
-            lines.append(f"{o.mapping_file}: {summary_line(o.report)}")
+            lines.append(log_line(f"{o.mapping_file}: {summary_line(o.report)}"))
     return "\n".join(lines) + "\n"
+
+
+def log_line(text: str) -> str:
+    """``text`` as one plain log line the runner does not take for a command.
+
+    The runner reads every line that starts with ``::`` (after blanks) as a workflow
+    command, so a name with a line break (an SLA called ``s\\n::error::x``) or a file
+    name starting with ``::`` must not start one.
+    """
+    line = escape_data(text)
+    return f"sla-check: {line}" if line.lstrip().startswith("::") else line

@@ -17,7 +17,8 @@ from typing import Any
 CONTEXT_LINES = 6
 #: Characters quoted of one line (around the pointed text).
 MAX_WIDTH = 140
-_TOKEN = re.compile(r"[^\s,\[\]{}:#]+")
+#: The YAML token at a point: a quoted scalar whole (a name may hold `]`, `:`, `#`), else a word.
+_TOKEN = re.compile(r"""'(?:[^']|'')*'|"(?:[^"\\]|\\.)*"|[^\s,\[\]{}:#]+""")
 
 
 def _lead(line: str) -> int:
