@@ -18,12 +18,12 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from sla_sea.analysis.checker import CheckOptions
+from sla_sea.analysis.checker import CheckOptions, check
 from sla_sea.app import run_check
 from sla_sea.cli import main
 from sla_sea.diagnostics import LoadError
 from sla_sea.importers import read_structure
-from sla_sea.loader import load_sea, load_sla
+from sla_sea.loader import load_sea, load_sea_text, load_sla, load_sla_text
 from sla_sea.names import yaml_text
 from sla_sea.render import renderer
 
@@ -79,8 +79,9 @@ def test_sla_import_writes_every_name_verbatim(tmp_path: FsPath) -> None:
     loads to the SLA that `structure:` gives, and the imported mapping serves both."""
     code, text = _import(tmp_path, "SystemStructure.ssd", NAMES_SSD)
     assert code == 0
-    assert "  'DP Controller':\n    period: 10\n    outputs: ['thrust[1]', 'p.e']\n" in text
-    assert "  Rührwerk:\n    period: 10\n    inputs: [Δp, 'e[1]']\n" in text
+    assert "  'DP Controller':\n    period: 10\n    fmu: true\n" in text
+    assert "    outputs: ['thrust[1]', 'p.e']\n" in text
+    assert "  Rührwerk:\n    period: 10\n    fmu: true\n    inputs: [Δp, 'e[1]']\n" in text
     assert "  - '\"DP Controller\".\"thrust[1]\" -> Rührwerk.Δp'\n" in text
     assert "  - '\"DP Controller\".\"p.e\" -> Rührwerk.\"e[1]\"'\n" in text
     imported = load_sla(tmp_path / "model.yaml")
@@ -214,8 +215,10 @@ def test_github_commands_cannot_be_injected(hostile: tuple[list, dict[str, str]]
     body = commands[0].split("::", 2)[2]
     decoded = body.replace("%0A", "\n").replace("%0D", "\r").replace("%25", "%")
     assert all(name in decoded for name in (_A, _B, _C, _CONSTRAINT))
-    summary = "mapping.yaml: FAIL: s%0A::error::injected on m: 1 of 1 constraints violated"
-    assert lines[-1] == summary
+    assert lines[-2:] == [
+        "mapping.yaml: FAIL: s",
+        "sla-check: ::error::injected on m: 1 of 1 constraints violated",
+    ]
 
 
 class _Page(HTMLParser):
@@ -240,3 +243,23 @@ def test_html_shows_the_names_as_text(hostile: tuple[list, dict[str, str]]) -> N
     assert page.tags.count("script") == 1  # the page's own, none from a name
     shown = "".join(page.text)
     assert all(name in shown for name in (_A, _B, _C, _CONSTRAINT))
+
+
+def test_fmu_key_gives_the_value_time_structure_gives() -> None:
+    """`fmu: true`, which `sla import` writes, makes a model's reads carry a value age, as
+    `structure:` does for the models it imports; anything but a boolean is E104."""
+    text = (
+        "sla: x\ntime_unit: ms\nmodels:\n  'p.e': {period: 10, fmu: true, outputs: [y]}\n"
+        "  b: {period: 10, inputs: [u], outputs: [z]}\n  c: {period: 10, inputs: [v]}\n"
+        "dataflows: ['\"p.e\".y -> b.u', b.z -> c.v]\n"
+    )
+    sla = load_sla_text(text, "model.yaml")
+    assert sla.fmus == {"p.e"}
+    sea = load_sea_text("sea: s\nprocessors: {p: ['p.e'], q: [b], r: [c]}\n", sla)
+    ages = [d.value_age for d in check(sla, sea).dataflows]
+    assert ages[0] is not None and ages[1] is None
+    with pytest.raises(LoadError) as exc:
+        load_sla_text(text.replace("fmu: true", "fmu: yes please"), "model.yaml")
+    assert [d.message for d in exc.value.diagnostics] == [
+        "`fmu` of `p.e` must be `true` or `false`, not the string `yes please`"
+    ]

@@ -13,9 +13,9 @@ YAML-special, blank or longer than YAML's key limit:
    syntax), load without error and give the same report byte for byte: the same text
    once each diagnostic's position (file, line, column), which points into the file
    each route read, is set aside (and with it the order of the diagnostics, which follows
-   the positions), and the configuration's own warnings (W402, W404,
-   W405, W406: the ``structure:`` route reports them, ``sla import`` prints them on
-   stderr) are left out. Everything else (dataflows, paths, verdicts, traces, every
+   the positions), and the configuration's own warnings (W402, W404, W405, W406, a
+   master's W409 and W411: the ``structure:`` route reports them, ``sla import`` prints them on
+   stderr, every one) are left out. Everything else (dataflows, paths, verdicts, traces, every
    message) is compared as text.
 """
 
@@ -34,7 +34,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sla_sea.cli import main
-from sla_sea.importers import read_structure
 from sla_sea.loader import load_sla
 from tests.property import configs
 from tests.property.budget import examples
@@ -99,8 +98,8 @@ def _two_routes(folder: FsPath, config: FsPath, structure: str, constraints: str
     imported.mkdir()
     keyed.mkdir()
     argv = ["import", str(config), "-o", "model.yaml", "--mapping-out", "mapping.yaml"]
-    code, _, err = _run(argv, imported)
-    assert code == 0, err
+    code, _, printed = _run(argv, imported)
+    assert code == 0, printed
     model = (imported / "model.yaml").read_text(encoding="utf-8")
     assert model.endswith("constraints: []\n")
     (imported / "model.yaml").write_text(model.removesuffix("constraints: []\n") + constraints)
@@ -115,7 +114,10 @@ def _two_routes(folder: FsPath, config: FsPath, structure: str, constraints: str
     code_b, json_b, err_b = _run(check, keyed)
     assert code_a in (0, 1), json_a + err_a
     assert code_b == code_a, json_b + err_b
-    own = {(w.code, w.message) for w in read_structure(config).warnings}
+    # The configuration's own warnings: what `structure:` attaches to the SLA, and `sla
+    # import` prints instead (every one of them).
+    own = {(w.code, w.message) for w in load_sla(keyed / "model.yaml").warnings}
+    assert all(f"[{c}]: {m}\n" in printed for c, m in own), printed
     assert _canon(json_a, set()) == _canon(json_b, own)
 
 

@@ -18,6 +18,7 @@ from sla_sea.analysis.coincidence import (
 )
 from sla_sea.analysis.exchange import exchange_warnings
 from sla_sea.analysis.explain import explain
+from sla_sea.analysis.future import future_warnings
 from sla_sea.analysis.graph import GraphIndex, graph_index
 from sla_sea.analysis.hints import MoveVetter
 from sla_sea.analysis.latency import PathLatency, dataflow_latency, path_latency, scan_path
@@ -109,11 +110,13 @@ def check(
         else None
     )
     # A configuration's unconnected input (the importer's W404) is the SLA's W407, at the
-    # same connector: one warning for it, whether `structure:` or `sla import` loaded it.
+    # same connector: one warning for it, whether `structure:` or `sla import` loaded it
+    # (a master's W411 says what that master then does, beside it).
     diagnostics = [
         *limits,
         *(d for d in sla.warnings if d.code != "W404"),
         *exchange_warnings(sla, sea),
+        *future_warnings(sla, sea),
         *port_warnings(sla),
     ]
     for r in results:

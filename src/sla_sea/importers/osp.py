@@ -19,7 +19,6 @@ from sla_sea.importers.checks import Builder, End, time_value, unknown_construct
 from sla_sea.importers.fmu import read_fmu
 from sla_sea.importers.ospgroups import Group, pair, read_groups
 from sla_sea.importers.structure import Component, Connector, Structure, Timing
-from sla_sea.importers.units import show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
@@ -53,7 +52,16 @@ def read_osp(root: Element, file: str, folder: str, limits: LoadLimits) -> Struc
                     "other algorithm",
                 )
             )
-        elif child.tag not in _TOP and child.tag not in _IGNORED_TOP:
+        elif child.tag in ("StartTime", "EndTime"):
+            why = (
+                "the SLA's time starts at 0"
+                if child.tag == "StartTime"
+                else "the run's length is `sla simulate --duration`"
+            )
+            b.ignored.append(f"`{child.tag}` {child.text} (line {child.span.line}): {why}")
+        elif child.tag in _IGNORED_TOP:
+            b.ignored.append(f"`{child.tag}` (line {child.span.line}): not a data flow")
+        elif child.tag not in _TOP:
             if child.tag == "VariableConnections":
                 continue
             b.warnings.append(unknown_construct(child, "`OspSystemStructure`"))
@@ -106,9 +114,8 @@ def _simulator(
     period: Timing | None = base
     step = sim.get("stepSize")
     if step is not None:
+        # As written: libcosim's rounding to base steps is its profile's (sla_sea.masters).
         period = time_value(step, sim.span, f"`stepSize` of `{name}`", "OSP `stepSize`", b.report)
-        if period is not None and base is not None and period.seconds % base.seconds:
-            period = _effective(name, period, base, b)
     source = sim.get("source")
     connectors: tuple[Connector, ...] = ()
     fmu_period = offset = None
@@ -119,6 +126,7 @@ def _simulator(
         info = read_fmu(path, source or path, limits)
         connectors, fmu_period, offset, known = info.connectors, info.period, info.offset, True
         b.warnings.extend(info.warnings)
+        b.ignored.extend(info.ignored)
         model_name = info.model_name or model_name
         # Only with the FMU: a group's variables need their causality to be connected.
         described = f"{model_name}_OspModelDescription.xml"
@@ -126,6 +134,8 @@ def _simulator(
             groups[name] = read_groups(os.path.join(where, described), limits)
             if groups[name] is not None:
                 break
+    if source and not known:
+        b.absent_fmus.append(source)
     initial: list[tuple[str, str, Span]] = []
     values = sim.find("InitialValues")
     for iv in values.children if values is not None else ():
@@ -234,20 +244,3 @@ def _group_connection(
     for va, vb in pairs:
         b.connect(End(sa, va, ends[0].span), End(sb, vb, ends[1].span), conn.span, directed=False)
 
-
-def _effective(name: str, step: Timing, base: Timing, b: Builder) -> Timing:
-    """libcosim's rounding: a simulator steps every max(1, floor(stepSize / base)) base steps."""
-    factor = max(1, step.seconds // base.seconds)
-    effective = Timing(factor * base.seconds, step.span, "OSP `stepSize`, as libcosim rounds it")
-    b.warnings.append(
-        warning(
-            "W406",
-            f"`stepSize` of `{name}` ({show(step.seconds)}) is not a multiple of `BaseStepSize`"
-            f" ({show(base.seconds)}): libcosim steps it every {show(effective.seconds)}, and"
-            " so does the SLA",
-            step.span,
-            "rounded down",
-            "write a multiple of `BaseStepSize`",
-        )
-    )
-    return effective

@@ -33,6 +33,7 @@ _MODEL_KEYS: Final = (
     "cost",
     "kind",
     "description",
+    "fmu",
 )
 _KINDS: Final = ("continuous", "discrete")
 
@@ -63,16 +64,22 @@ class ModelsReader(SlaReader):
             ):
                 self._overlay(self.imported, key, value)
                 continue
+            before = self.report.count
             name = self.name(key, "model name")
             if name is None:
                 if isinstance(key, YScalar) and key.text:
-                    # Known by its text, so that references to it are not reported again.
-                    self.infos.setdefault(key.text, ModelInfo(key.text, key.span, None, None))
+                    # Known by its text, so that references to it are not reported again
+                    # (but noted on the name's error).
+                    cause = before if self.report.count > before else None
+                    info = ModelInfo(key.text, key.span, None, None, cause)
+                    self.infos.setdefault(key.text, info)
                 continue
-            before = self.report.count
             info = ModelInfo(name, key.span, None, None)
             self.infos[name] = info
             model = self._model(name, key, value, info)
+            unread = info.inputs is None or info.outputs is None
+            if unread and info.cause is None and self.report.count > before:
+                info.cause = before  # e.g. no definition: what references it wait for
             if model is not None and self.report.count == before:
                 self.models.append(model)
 
@@ -110,13 +117,18 @@ class ModelsReader(SlaReader):
                     secondary=[Label(f.values["period"].span, "period declared here")],
                 )
                 offset = None
+        before = self.report.count
         inputs, outputs = self._ports(name, f)
+        if inputs is None or outputs is None:
+            info.cause = before if self.report.count > before else None
         info.inputs = {p.name: p.span or key.span for p in inputs} if inputs is not None else None
         info.outputs = (
             {p.name: p.span or key.span for p in outputs} if outputs is not None else None
         )
         cost = self.number(f.values["cost"], f"`cost` of `{name}`", "cost") if "cost" in f else None
         kind = self.choice(f.values["kind"], f"`kind` of `{name}`", _KINDS) if "kind" in f else None
+        if "fmu" in f and self._flag(f.values["fmu"], f"`fmu` of `{name}`"):
+            self.fmu_models.add(name)
         description = (
             self.string(f.values["description"], f"`description` of `{name}`")
             if "description" in f
@@ -274,7 +286,28 @@ class ModelsReader(SlaReader):
         if "initial" in f:
             initial: Mapping[str, Value] = self._initial(name, f.values["initial"], inputs, outputs)
             changes["initial"] = MappingProxyType(dict(initial))
+        if "fmu" in f and self._flag(f.values["fmu"], f"`fmu` of `{name}`") is False:
+            self.report.error(
+                "E127",
+                f"`{name}` comes from the configuration, whose models step as FMUs",
+                f.values["fmu"].span,
+                "contradicts the configuration",
+                help="remove `fmu: false`",
+            )
         imported.models[name] = replace(base, **changes)  # type: ignore[arg-type]
+
+    def _flag(self, node: YNode, what: str) -> bool | None:
+        """`true` or `false` (E104 for anything else)."""
+        if isinstance(node, YScalar) and node.tag == "bool":
+            return bool(node.value)
+        self.report.error(
+            "E104",
+            f"{what} must be `true` or `false`, not {kind_name(node)}",
+            node.span,
+            "expected a boolean",
+            help="write `fmu: true`",
+        )
+        return None
 
     def _new_ports(
         self, base: Model, values: Mapping[str, YNode]

@@ -9,13 +9,14 @@ A plain summary line per mapping follows, for the log reader.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 
 from sla_sea.codes import CODES
 from sla_sea.diagnostics import Diagnostic, Severity
 from sla_sea.outcome import Outcome
 from sla_sea.render.protocol import DEFAULT, RenderOptions
-from sla_sea.render.text import summary_line
+from sla_sea.render.text import summaries
 
 _COMMAND = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE: "notice"}
 
@@ -59,23 +60,25 @@ def render(
     del options  # nothing to choose in this format
     del sources  # annotations point at lines; GitHub shows the file itself
     lines: list[str] = []
+    shown: set[tuple[Diagnostic, ...]] = set()
     for o in outcomes:
+        if o.model_failed:
+            # A broken model stops every mapping with the same errors: annotate them once.
+            if o.errors in shown:
+                continue
+            shown.add(o.errors)
+            lines += [command(d, None) for d in o.errors]
+            continue
         lines += [command(d, o.mapping_file) for d in o.diagnostics]
-    for o in outcomes:
-        if o.report is None:
-            n = len(o.errors)
-            lines.append(log_line(f"ERROR: {o.mapping_file}: {n} input error{'s' * (n != 1)}"))
-        else:
-            lines.append(log_line(f"{o.mapping_file}: {summary_line(o.report)}"))
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n" + log_lines(summaries(outcomes))
 
 
-def log_line(text: str) -> str:
-    """``text`` as one plain log line the runner does not take for a command.
+def log_lines(text: str) -> str:
+    """``text`` as plain log lines, none of which the runner takes for a command.
 
-    The runner reads every line that starts with ``::`` (after blanks) as a workflow
-    command, so a name with a line break (an SLA called ``s\\n::error::x``) or a file
-    name starting with ``::`` must not start one.
+    The runner reads every line that starts with ``::`` (after blanks; lines end at CR or
+    LF) as a workflow command, so a line of a summary that does (an SLA named
+    ``s\\n::error::x``, a file name starting with ``::``) is prefixed.
     """
-    line = escape_data(text)
-    return f"sla-check: {line}" if line.lstrip().startswith("::") else line
+    parts = re.split(r"(\r\n|\r|\n)", text)
+    return "".join(f"sla-check: {p}" if p.lstrip().startswith("::") else p for p in parts)
