@@ -206,7 +206,7 @@ class TestReaders:
         assert [c.label for c in s.connections] == ['src.y -> "sub.dst".u']
         assert s.components[0].fmu_period is not None
         assert s.components[0].fmu_period.seconds * 1000 == 25
-        assert any("parameter `sub.dst.k`" in i for i in s.ignored)
+        assert any('parameter `"sub.dst".k`' in i for i in s.ignored)
 
     def test_constraints_quote_dotted_names(self, tmp_path: FsPath) -> None:
         _ssp(tmp_path, _NESTED, {"resources/src.fmu": _fmu(_FMU2)})
@@ -516,7 +516,8 @@ class TestStructureKey:
             self._load(tmp_path, "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n")
         (d,) = exc.value.diagnostics
         assert (d.code, d.span.line if d.span else 0) == ("E125", 4)
-        assert d.help is not None and "`periods: {b.1: 10}`" in d.help
+        assert d.help is not None and "`periods: {'b.1': 10}`" in d.help
+        assert "`sla import --step-size 10ms`" in d.help
 
     def test_second_feed_is_located_in_both_files(self, tmp_path: FsPath) -> None:
         with pytest.raises(LoadError) as exc:
@@ -571,14 +572,17 @@ def test_check_quotes_the_configuration_in_diagnostics(
 
 
 def test_output_to_output_connection_is_e204(tmp_path: FsPath) -> None:
-    """An SSP connection from an output to another component's output, located at the end."""
+    """An SSP connection from an output to another component's output, located at it."""
     ssd = _SSD_TWO.replace('kind="input"', 'kind="output"')
     (tmp_path / "SystemStructure.ssd").write_text(ssd)
     with pytest.raises(LoadError) as exc:
         read_structure(tmp_path / "SystemStructure.ssd")
     (d,) = exc.value.diagnostics
     assert d.code == "E204"
-    assert d.message == "connection `a.y -> b.u` joins output to output"
+    assert d.message == (
+        "connection `a.y` - `b.u` joins the output `a.y` and the output `b.u`:"
+        " no data can flow between them"
+    )
     assert d.span is not None and d.span.line == 4
 
 
@@ -632,6 +636,15 @@ _SSD_VERBOSE = """<?xml version="1.0"?>
 """
 
 
+def _listing(err: str) -> list[str]:
+    """The `--verbose` listing of stderr, without the diagnostics (notes) before it."""
+    return [
+        line
+        for line in err.splitlines()
+        if line.startswith(("periods:", "ignored:", "not found:", "imported "))
+    ]
+
+
 class TestImportVerbose:
     """`sla import --verbose` says where the periods came from, what it ignored, what is absent."""
 
@@ -642,9 +655,9 @@ class TestImportVerbose:
         `dst`'s FMU is absent. Geometry, units and the layout annotation are not timing."""
         path = _ssp(tmp_path, _SSD_VERBOSE, {"resources/src.fmu": _fmu(_FMU2)})
         assert main(["import", str(path), "-o", str(tmp_path / "m.yaml"), "--verbose"]) == 0
-        err = capsys.readouterr().err.splitlines()
+        err = _listing(capsys.readouterr().err)
         assert err[0] == (
-            "periods: 1 from FMU `DefaultExperiment stepSize`, 1 from SSP OSP annotation"
+            "periods: 1 from FMU `DefaultExperiment stepSize`, 1 from SSP `osp:StepSizeHint`"
         )
         assert err[1:-1] == [
             "ignored: `Units` of the SSD (line 26)",
@@ -660,7 +673,7 @@ class TestImportVerbose:
         """The bundled OSP-IS: `StartTime` is ignored; the 15 FMUs it names are not shipped."""
         config = str(EX / "rrosace-osp/OspSystemStructure.xml")
         assert main(["import", config, "--verbose"]) == 0
-        err = capsys.readouterr().err.splitlines()
+        err = _listing(capsys.readouterr().err)
         assert err[:2] == [
             "periods: 15 from OSP `stepSize`",
             "ignored: `StartTime` 0.0 (line 5): the SLA's time starts at 0",
@@ -674,9 +687,9 @@ class TestImportVerbose:
         """The bundled SSD: every element it holds is read; its FMUs are not shipped."""
         config = str(EX / "rrosace-ssp/SystemStructure.ssd")
         assert main(["import", config, "--verbose"]) == 0
-        err = capsys.readouterr().err.splitlines()
+        err = _listing(capsys.readouterr().err)
         assert err[:2] == [
-            "periods: 15 from SSP OSP annotation",
+            "periods: 15 from SSP `osp:StepSizeHint`",
             "ignored: nothing (every element read is used)",
         ]
         assert err[2].startswith("not found: 15 FMUs named by `source` (resources/engine.fmu,")
@@ -695,7 +708,7 @@ _SSD_TWO = (
     '<ssd:DefaultExperiment><ssd:Annotations><ssc:Annotation xmlns:ssc="http://ssp-standard.org/'
     'SSP1/SystemStructureCommon" type="com.opensimulationplatform"><osp:Algorithm'
     ' xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"><osp:FixedStepAlgorithm'
-    ' stepSize="0.01"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
+    ' baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
     "</ssd:DefaultExperiment></ssd:SystemStructureDescription>\n"
 )
 

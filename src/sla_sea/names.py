@@ -19,7 +19,6 @@ and YAML files; how YAML writes it, :func:`yaml_text`.
 
 from __future__ import annotations
 
-import json
 import re
 from typing import Final
 
@@ -93,5 +92,8 @@ def yaml_text(text: str) -> str:
     if _NEEDS_ESCAPES.search(text) is None:
         return "'" + text.replace("'", "''") + "'"
     # JSON's escapes are YAML's too; YAML adds its own line breaks and the byte order mark.
+    # (Imported here: the checker path loads no json, and only writers need this.)
+    import json  # noqa: PLC0415
+
     body = json.dumps(text, ensure_ascii=False)[1:-1]
     return '"' + _NEEDS_ESCAPES.sub(lambda m: f"\\u{ord(m[0]):04x}", body) + '"'

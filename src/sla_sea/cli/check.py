@@ -100,25 +100,23 @@ def add_parser(sub: Any, *, prog: str | None = None) -> None:
         ),
     )
     chains_option(p)
+    _limit_options(p)
+
+
+def _limit_options(p: argparse.ArgumentParser) -> None:
+    """The loader's limits (``LoadLimits``), each with its default in the help."""
     defaults = LoadLimits()
-    p.add_argument(
-        "--max-bytes",
-        type=limit,
-        default=defaults.max_bytes,
-        help=f"refuse input files larger than this, before parsing (default {defaults.max_bytes})",
-    )
-    p.add_argument(
-        "--max-nodes",
-        type=limit,
-        default=defaults.max_nodes,
-        help=f"refuse files with more YAML nodes, aliases expanded (default {defaults.max_nodes})",
-    )
-    p.add_argument(
-        "--max-depth",
-        type=limit,
-        default=defaults.max_depth,
-        help=f"refuse files nested deeper than this (default {defaults.max_depth})",
-    )
+    for flag, default, what in (
+        ("--max-bytes", defaults.max_bytes, "refuse input files larger than this, before parsing"),
+        ("--max-nodes", defaults.max_nodes, "refuse files with more YAML nodes, aliases expanded"),
+        ("--max-depth", defaults.max_depth, "refuse files nested deeper than this"),
+        (
+            "--max-elements",
+            defaults.max_elements,
+            "refuse XML documents (SSP, OSP-IS, FMU model descriptions) with more elements",
+        ),
+    ):
+        p.add_argument(flag, type=limit, default=default, help=f"{what} (default {default})")
 
 
 def _use_color(args: argparse.Namespace, stream: Any) -> bool:
@@ -173,18 +171,27 @@ def _master(args: argparse.Namespace) -> MasterChoice | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    options = CheckOptions(max_instances=args.max_instances, max_paths=args.max_paths)
+    fmt = args.format
+    if fmt == "auto":
+        fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    # `-q` text prints the verdicts alone: the explanations of the violations (and
+    # the moves their `help:` would propose) are never shown, so they are not built;
+    # the verdicts and the exit code do not depend on them.
+    verdicts_only = args.quiet and fmt == "text" and not args.output
+    options = CheckOptions(
+        max_instances=args.max_instances, max_paths=args.max_paths, explain=not verdicts_only
+    )
     limits = LoadLimits(
-        max_bytes=args.max_bytes, max_nodes=args.max_nodes, max_depth=args.max_depth
+        max_bytes=args.max_bytes,
+        max_nodes=args.max_nodes,
+        max_depth=args.max_depth,
+        max_elements=args.max_elements,
     )
     if args.chains is not None:
         from sla_sea.cli import chains  # noqa: PLC0415 - only with --chains
     outcomes, sources = run_check(
         args.model, list(args.mappings), options, limits, master=_master(args)
     )
-    fmt = args.format
-    if fmt == "auto":
-        fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     color = _use_color(args, sys.stdout)
     style = Style(color=color)
     code = max(outcome_code(o, strict=args.strict) for o in outcomes)

@@ -6,6 +6,9 @@ with ``--mapping-out``, the SEA that the configuration's master executes:
 ``osp:FixedStepAlgorithm``; for other files, one processor per component at
 its period). Each model gets that master's effective period; every change the
 master makes to what the file asks is a located warning on stderr.
+``--step-size`` gives the step of the components the file gives none (SSP has
+none of its own). An output that is the configuration, a file it reads, or the
+other output is refused before anything is written.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from dataclasses import replace
 from pathlib import Path as FsPath
 from typing import TYPE_CHECKING, Any
 
-from sla_sea.cli.options import MASTER_CHOICES, base_step
+from sla_sea.cli.options import MASTER_CHOICES, base_step, step_size, whole
 from sla_sea.diagnostics import Diagnostic, LoadError, Severity
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
@@ -59,27 +62,57 @@ def add_parser(sub: Any) -> None:
         help="the master's base step, as its command line takes it (0.01) or with a unit"
         " (10ms); for FMPy its one step_size",
     )
+    p.add_argument(
+        "--step-size",
+        type=step_size,
+        metavar="STEP",
+        help="the step of every component the configuration gives none, e.g. 10ms or 0.01"
+        " (seconds); SSP itself has no step size",
+    )
     p.add_argument("--verbose", action="store_true", help="list what the reader ignored")
+    defaults = LoadLimits()
+    for flag, default, what in (
+        ("--max-bytes", defaults.max_bytes, "refuse files (and archive members) larger than this"),
+        ("--max-elements", defaults.max_elements, "refuse XML documents with more elements"),
+        ("--max-depth", defaults.max_depth, "refuse XML documents nested deeper than this"),
+    ):
+        p.add_argument(flag, type=whole(1), default=default, help=f"{what} (default {default})")
 
 
 def run(args: argparse.Namespace) -> int:
     from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
-    from sla_sea.importers import read_structure  # noqa: PLC0415
+    from sla_sea.importers import Timing, read_structure  # noqa: PLC0415
     from sla_sea.importers.to_sla import choose_unit, timings  # noqa: PLC0415
     from sla_sea.importers.yaml_out import mapping_yaml, model_yaml  # noqa: PLC0415
     from sla_sea.masters.plan import merged  # noqa: PLC0415
     from sla_sea.render.text import render_diagnostics  # noqa: PLC0415
 
+    to_stdout = args.output in (None, "-")
+    files = [
+        *([] if to_stdout else [args.output]),
+        *([args.mapping_out] if args.mapping_out else []),
+    ]
+    if _refused(files, [args.config]):
+        return 2
+    limits = LoadLimits(
+        max_bytes=args.max_bytes, max_elements=args.max_elements, max_depth=args.max_depth
+    )
+    step = None
+    if args.step_size is not None:
+        step = Timing(args.step_size, Span.point("<command line>"), "`--step-size`")
     report = Reporter()
     try:
-        structure = read_structure(args.config, limits=LoadLimits())
+        structure = read_structure(args.config, limits=limits, step_size=step)
     except LoadError as exc:
         sys.stderr.write(render_diagnostics(exc.diagnostics, exc.sources) + "\n")
         return 2 if any(d.severity is Severity.ERROR for d in exc.diagnostics) else 0
+    if _refused(files, [label.split("!")[0] for label in structure.sources]):
+        return 2
     plan = _plan(args, structure, report)
     applied = plan.applied(structure) if plan else structure
     unit = None if report.diagnostics else choose_unit(applied, report, _steps(plan))
-    timed = timings(applied, unit, {}, report) if unit else {}
+    notes: list[Diagnostic] = []
+    timed = timings(applied, unit, {}, report, notes) if unit else {}
     if unit and plan:
         plan.sea(unit, report)  # E126 if the base step is no whole number of `unit`
     if report.diagnostics or unit is None:
@@ -88,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     config = FsPath(args.config)
     # The SLA's name is the file's as spelt; a stem of blanks is no name (`sla:` refuses it).
     name = args.name or (config.stem if config.stem.strip() else config.name)
-    warnings = list(merged(structure, plan) if plan else structure.warnings)
+    warnings = [*(merged(structure, plan) if plan else structure.warnings), *notes]
     if plan:
         warnings += _future(applied, unit, timed, name, plan)
     if warnings:
@@ -96,7 +129,6 @@ def run(args: argparse.Namespace) -> int:
     if args.verbose:
         sys.stderr.write(_verbose(structure))
     model = model_yaml(applied, unit, timed, name, plan)
-    to_stdout = args.output in (None, "-")
     try:
         if not to_stdout:
             write_atomic(args.output, model)
@@ -118,6 +150,37 @@ def run(args: argparse.Namespace) -> int:
         f" ({_master_words(plan)})\n"
     )
     return 0
+
+
+def _same(a: str, b: str) -> bool:
+    """Whether two paths name one file (the same path, a link to it, or a hard link)."""
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _refused(outputs: list[str], inputs: list[str]) -> bool:
+    """An output would overwrite an input or the other output: say so on stderr."""
+    why = None
+    if len(outputs) == 2 and _same(outputs[0], outputs[1]):
+        why = (
+            f"`-o` and `--mapping-out` name the same file `{outputs[0]}`: the mapping would"
+            " overwrite the model file; give them different names"
+        )
+    for out in outputs:
+        for read in inputs:
+            if why is None and _same(out, read):
+                why = (
+                    f"the output `{out}` is `{read}`, which the import reads: it would be"
+                    " overwritten; write the output elsewhere"
+                )
+    if why is not None:
+        sys.stderr.write(f"error: {why}\n")
+    return why is not None
+
 
 def _verbose(structure: Any) -> str:
     """What the reader took its periods from, what it ignored, and the FMUs it did not find."""

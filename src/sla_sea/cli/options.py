@@ -11,6 +11,10 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the checker's start-up loads no `fractions` (a test pins its modules)
+    from fractions import Fraction
 
 #: The masters ``--master`` names: ``sla_sea.masters.MASTERS``, spelt here so that parsing
 #: the options loads no importer (a test keeps the two equal).
@@ -100,3 +104,17 @@ def base_step(text: str) -> str:
     if parse_base_step(text) is None:
         raise _fail(EXPECTED, text)
     return text
+
+
+def step_size(text: str) -> Fraction:
+    """``sla import --step-size``: seconds (``0.01``) or with a unit (``10ms``), exact.
+
+    The same form and bounds as a master's base step (a hostile exponent is refused
+    before any arithmetic).
+    """
+    from sla_sea.masters.basestep import EXPECTED, parse_base_step  # noqa: PLC0415
+
+    seconds = parse_base_step(text)
+    if seconds is None:
+        raise _fail(EXPECTED, text)
+    return seconds

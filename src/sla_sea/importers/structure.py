@@ -26,7 +26,7 @@ def flat_name(system: str, name: str) -> str:
     The one flattening rule of both routes (``sla import`` and ``structure:``): the
     names joined with ``.``, as OMSimulator writes a nested element (``Sub.C``), each
     name kept as spelt. A root element named ``Sub.C`` then has the name of ``C`` in
-    ``Sub``: :meth:`~sla_sea.importers.checks.Builder.claim` refuses that clash (E114).
+    ``Sub``: :meth:`~sla_sea.importers.naming.Naming.claim` refuses that clash (E114).
     """
     return f"{system}.{name}" if system else name
 
@@ -59,7 +59,8 @@ class Component:
     source: str | None
     connectors: tuple[Connector, ...]
     span: Span
-    #: The configuration's own step size (OSP `stepSize`/`BaseStepSize`, SSP annotation).
+    #: The configuration's own step size as written (OSP `stepSize`, else `BaseStepSize`;
+    #: SSP `osp:StepSizeHint`, else the tools' system steps): a master rounds it.
     period: Timing | None = None
     #: The FMU's suggestion (FMI 3 periodic clock, else `DefaultExperiment stepSize`).
     fmu_period: Timing | None = None
@@ -104,7 +105,7 @@ class Structure:
     ignored: tuple[str, ...] = ()
     #: The FMUs the configuration names that are not there (ports from the configuration).
     absent_fmus: tuple[str, ...] = ()
-    #: The master's base step (OSP `BaseStepSize`, SSP OSP annotation), if given.
+    #: The master's base step (OSP `BaseStepSize`, SSP `osp:FixedStepAlgorithm`), if given.
     base_step: Timing | None = None
     #: How the source tool exchanges data between simulators: libcosim's
     #: fixed-step algorithm transfers values only at common step boundaries.

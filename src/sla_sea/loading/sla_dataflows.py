@@ -145,8 +145,8 @@ class DataflowsReader(SlaReader):
                 if info.cause is not None:
                     self.report.consequence(
                         info.cause,
-                        f"the dataflow `{producer.model}.{producer.port} -> "
-                        f"{consumer.model}.{consumer.port}` is not checked until then",
+                        f"the dataflow `{endpoint(producer.model, producer.port)} -> "
+                        f"{endpoint(consumer.model, consumer.port)}` is not checked until then",
                     )
                 self.graph.break_dataflow(producer.model, consumer.model, info.cause)
                 return False
