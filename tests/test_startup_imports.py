@@ -61,6 +61,7 @@ CHECK_MODULES = frozenset(
         "sla_sea.loading.yamlnodes",
         "sla_sea.loading.yamlread",
         "sla_sea.model",
+        "sla_sea.names",
         "sla_sea.optional",
         "sla_sea.outcome",
         "sla_sea.render",

@@ -19,6 +19,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Literal
 
 from sla_sea.diagnostics import Diagnostic
+from sla_sea.names import endpoint, quote
 from sla_sea.source import Span
 
 if TYPE_CHECKING:
@@ -85,8 +86,9 @@ class Dataflow:
 
     @property
     def label(self) -> str:
-        """The canonical text form, ``producer.port -> consumer.port``."""
-        return f"{self.producer}.{self.output} -> {self.consumer}.{self.input}"
+        """The canonical text form, ``producer.port -> consumer.port`` (names quoted as
+        paths need: ``"Sub.C".u``)."""
+        return f"{endpoint(self.producer, self.output)} -> {endpoint(self.consumer, self.input)}"
 
     def __str__(self) -> str:
         return self.label
@@ -121,7 +123,7 @@ class Path:
     @property
     def label(self) -> str:
         """The path as written, else ``A -> B -> C`` (see :meth:`full_label` for ports)."""
-        return self.text if self.text is not None else " -> ".join(self.models)
+        return self.text if self.text is not None else " -> ".join(map(quote, self.models))
 
     @property
     def full_label(self) -> str:
@@ -141,14 +143,14 @@ def path_name(
     on a hop that has a parallel dataflow (``B.x`` selects it); the list form
     ``[A.t -> B.x, B.y -> C.b]`` when a port inside is both an input and an output (``both``).
     """
-    parts = [hops[0].producer]
+    parts = [quote(hops[0].producer)]
     for i, hop in enumerate(hops):
         if not parallel(hop):
-            parts.append(hop.consumer)
+            parts.append(quote(hop.consumer))
         elif i < len(hops) - 1 and both(hop.consumer, hop.input):
             return "[" + ", ".join(h.label for h in hops) + "]"
         else:
-            parts.append(f"{hop.consumer}.{hop.input}")
+            parts.append(endpoint(hop.consumer, hop.input))
     return " -> ".join(parts)
 
 
@@ -388,9 +390,7 @@ class Execution:
 
 def default_timestep(periods_and_offsets: tuple[int, ...]) -> int:
     """The paper's Listing 1 rule: the gcd of the periods and non-zero offsets."""
-    g = 0
-    for v in periods_and_offsets:
-        g = gcd(g, v)
+    g = gcd(*periods_and_offsets)
     return g if g > 0 else 1
 
 

@@ -107,15 +107,15 @@ def check(
     index = _Index(sla)
     results, limits, paths = _evaluate(sla, sea, opts, index, with_paths=True)
     explain = _explainer(sla, sea, opts, index, results)
-    # The importer (W404) or the master's profile (W411) already warned about a
-    # configuration's unconnected inputs.
-    imported = {d.span for d in sla.warnings if d.code in ("W404", "W411")}
+    # A configuration's unconnected input (the importer's W404) is the SLA's W407, at the
+    # same connector: one warning for it, whether `structure:` or `sla import` loaded it
+    # (a master's W411 says what that master then does, beside it).
     diagnostics = [
         *limits,
-        *sla.warnings,
+        *(d for d in sla.warnings if d.code != "W404"),
         *exchange_warnings(sla, sea),
         *future_warnings(sla, sea),
-        *(d for d in port_warnings(sla) if d.code != "W407" or d.span not in imported),
+        *port_warnings(sla),
     ]
     for r in results:
         diagnostics.extend(explain(r))

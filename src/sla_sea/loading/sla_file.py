@@ -130,7 +130,7 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
             time_unit=self.unit,
             models=(*imported.models.values(), *self.models) if imported else tuple(self.models),
             warnings=imported.structure.warnings if imported else (),
-            fmus=frozenset(imported.models) if imported else frozenset(),
+            fmus=frozenset(imported.models if imported else ()) | frozenset(self.fmu_models),
             execution=execution,
             sources=self.sources,
             tuning=tuning,

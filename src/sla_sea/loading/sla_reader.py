@@ -59,6 +59,8 @@ class SlaReader(Reader):
         self.sources: dict[str, str] = {}
         self.infos: dict[str, ModelInfo] = {}
         self.models: list[Model] = []
+        #: Models the file says step as FMUs (`fmu: true`): reads from them have a value time.
+        self.fmu_models: set[str] = set()
         self.graph = Graph(self.infos)
         self.dataflows: list[Dataflow] = []
         self.fed: dict[tuple[str, str], Dataflow] = {}

@@ -30,6 +30,7 @@ from sla_sea.masters.plan import (
     step_warning,
     warning,
 )
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 #: ``simulate_ssp``'s ``step_size`` when none is given: ``stop_time * 1e-2``, stop_time 1 s.
@@ -128,12 +129,13 @@ def _zeroed(connections: tuple[Connection, ...]) -> list[Diagnostic]:
         readers.setdefault((conn.start, conn.output), []).append(conn)
     found = []
     for (start, output), conns in readers.items():
-        inputs = ", ".join(f"`{c.end}.{c.input}`" for c in conns)
+        inputs = ", ".join(f"`{endpoint(c.end, c.input)}`" for c in conns)
         found.append(
             warning(
                 "W409",
                 f"FMPy writes 0.0 into {inputs} before the first step, not the initialised"
-                f" output of `{start}.{output}`: the SLA gives `{start}.{output}` `initial: 0`",
+                f" output of `{endpoint(start, output)}`: the SLA gives"
+                f" `{endpoint(start, output)}` `initial: 0`",
                 conns[0].span,
                 "reads 0.0 at t = 0",
                 "make the consumers cope with 0.0 at the start, or run under a master that"
@@ -150,7 +152,8 @@ def _unfed(structure: Structure) -> list[Diagnostic]:
     return [
         warning(
             "W411",
-            f"input connector `{comp.name}.{port.name}` is declared but not connected: FMPy 0.3"
+            f"input connector `{endpoint(comp.name, port.name)}` is declared but not connected:"
+            " FMPy 0.3"
             " either stops (UnboundLocalError in `get_connections`) or feeds it from the"
             " producer of the connection it found before it",
             port.span,
