@@ -271,7 +271,8 @@ def test_every_module_has_a_row_in_the_architecture_page() -> None:
         rel = f.relative_to(PACKAGE).as_posix()
         if f.name == "__init__.py" and f.parent != PACKAGE:
             continue  # a package is its folder's rows
-        pkg, name = (f"{f.parent.name}/", f.stem) if f.parent != PACKAGE else ("", f.stem)
+        folder = f.parent.relative_to(PACKAGE).as_posix()
+        pkg, name = (f"{folder}/", f.stem) if f.parent != PACKAGE else ("", f.stem)
         found = False
         for first, row in rows:
             tokens = re.findall(r"`([^`]+)`", first)

@@ -54,7 +54,7 @@ TRIGGERS: dict[str, tuple[str, str | None, LoadLimits]] = {
     ),
     "E111": ("", None, LoadLimits()),
     "E112": (_M + "models: {A: {period: 10}}\n---\nsla: y\n", None, LoadLimits()),
-    "E113": (_M + "models: {A-1: {period: 10}}\n", None, LoadLimits()),
+    "E113": (_M + "models: {'': {period: 10}}\n", None, LoadLimits()),
     "E114": (
         _ABF + "constraints:\n  - {name: c, latency: A -> B, max: 10}\n"
         "  - {name: c, latency: A -> B, max: 20}\n",
@@ -270,6 +270,13 @@ FILES: dict[str, dict[str, str]] = {
         + _ONE_SIM.format(step="0.025")
         + "</OspSystemStructure>\n"
     },
+    "E218": {
+        "OspSystemStructure.xml": _OSP
+        + "<BaseStepSize>0.01</BaseStepSize>\n"
+        + _ONE_SIM.format(step="0.01")
+        + "</OspSystemStructure>\n"
+    },
+    "E219": {"SystemStructure.ssd": _SSD.format(b_type="Real", extra="")},
     "W404": {
         "SystemStructure.ssd": _SSD.format(
             b_type="Real", extra='<ssd:Connector name="v" kind="input"><ssc:Real/></ssd:Connector>'
@@ -334,6 +341,16 @@ TRIGGERS.update(
             None,
             LoadLimits(),
         ),
+        "E218": (
+            _STRUCT.format(file="OspSystemStructure.xml") + "tune: {A: {min: 25, max: 29}}\n",
+            None,
+            LoadLimits(),
+        ),
+        "E219": (
+            _STRUCT.format(file="SystemStructure.ssd") + "tune: {A: {min: 10, max: 20}}\n",
+            None,
+            LoadLimits(),
+        ),
         "W402": (
             _STRUCT.format(file="OspSystemStructure.xml"),
             "sea: s\nprocessors: {lp1: [A]}\n",
@@ -345,7 +362,8 @@ TRIGGERS.update(
             "sea: s\nexchange: common-steps\nprocessors: {lp1: [A], lp2: [B]}\n",
             LoadLimits(),
         ),
-        "W404": (_STRUCT.format(file="SystemStructure.ssd"), _AB_SEA, LoadLimits()),
+        # The loader's (and `sla import`'s): a report says W407 for the same input.
+        "W404": (_STRUCT.format(file="SystemStructure.ssd"), None, LoadLimits()),
         "W406": (
             _STRUCT.format(file="OspSystemStructure.xml"),
             "sea: s\nprocessors: {lp1: [A]}\n",
@@ -363,9 +381,10 @@ TRIGGERS.update(
             " lp2: {order: [B], timestep: 10}}\n",
             LoadLimits(),
         ),
+        # The loader's, like W404: a report also says W407 for the input.
         "W411": (
             _STRUCT.format(file="SystemStructure.ssd") + "master: fmpy\nbase_step: 0.01\n",
-            "sea: s\nprocessors: {lp1: [A]}\n",
+            None,
             LoadLimits(),
         ),
         "W420": (_STRUCT.format(file="OspSystemStructure.xml"), _A_SEA, LoadLimits()),
@@ -408,7 +427,7 @@ def diagnostics_for(code: str, tmp_path: FsPath) -> tuple[Diagnostic, ...]:
         else:
             sla = load_sla_text(model, "model.yaml", limits=limits)
         if mapping is None:
-            return ()
+            return sla.warnings
         sea = load_sea_text(mapping, sla, "mapping.yaml", limits=limits)
     except LoadError as exc:
         return exc.diagnostics

@@ -203,10 +203,10 @@ class TestReaders:
         path = _ssp(tmp_path, _NESTED, {"resources/src.fmu": _fmu(_FMU2)})
         s = read_structure(path)
         assert [c.name for c in s.components] == ["src", "sub.dst"]
-        assert [c.label for c in s.connections] == ["src.y -> sub.dst.u"]
+        assert [c.label for c in s.connections] == ['src.y -> "sub.dst".u']
         assert s.components[0].fmu_period is not None
         assert s.components[0].fmu_period.seconds * 1000 == 25
-        assert any("parameter `sub.dst.k`" in i for i in s.ignored)
+        assert any('parameter `"sub.dst".k`' in i for i in s.ignored)
 
     def test_constraints_quote_dotted_names(self, tmp_path: FsPath) -> None:
         _ssp(tmp_path, _NESTED, {"resources/src.fmu": _fmu(_FMU2)})
@@ -393,7 +393,7 @@ class TestThirdPartyConstructs:
             "</ScalarConnection><SumConnection/></VariableConnections></OspSystemStructure>"
         )
         s = read_structure(tmp_path / "OspSystemStructure.xml")
-        assert [c.label for c in s.connections] == ["a.y[1] -> b.u[1]"]
+        assert [c.label for c in s.connections] == ['a."y[1]" -> b."u[1]"']
         assert [w.code for w in s.warnings] == ["W402", "W402"]
 
     def test_undeclared_prefix_is_read_with_a_warning(self, tmp_path: FsPath) -> None:
@@ -508,7 +508,7 @@ class TestStructureKey:
             ("b.1", 20, 5, ("z",)),
             ("c", 20, 0, ()),
         ]
-        assert [d.label for d in sla.dataflows] == ["a.y -> b.1.u", "b.1.z -> c.i"]
+        assert [d.label for d in sla.dataflows] == ['a.y -> "b.1".u', '"b.1".z -> c.i']
         assert sla.constraints[0].path.label == 'a.y -> "b.1".u'  # type: ignore[union-attr]
 
     def test_missing_period_names_the_options(self, tmp_path: FsPath) -> None:
@@ -516,7 +516,7 @@ class TestStructureKey:
             self._load(tmp_path, "sla: x\ntime_unit: ms\nstructure: SystemStructure.ssd\n")
         (d,) = exc.value.diagnostics
         assert (d.code, d.span.line if d.span else 0) == ("E125", 4)
-        assert d.help is not None and "`periods: {b.1: 10}`" in d.help
+        assert d.help is not None and "`periods: {'b.1': 10}`" in d.help
         assert "`sla import --step-size 10ms`" in d.help
 
     def test_second_feed_is_located_in_both_files(self, tmp_path: FsPath) -> None:

@@ -54,7 +54,7 @@ def test_the_systems_own_connector_absent_or_empty(tmp_path: FsPath, element: st
         connection("src", "y", "Sub", "u") + connection("Sub", "v", "dst", "u"),
     )
     s = read(tmp_path, ssd(root))
-    assert flows(s) == ["Sub.B.y -> dst.u", "src.y -> Sub.B.u"]
+    assert flows(s) == ['"Sub.B".y -> dst.u', 'src.y -> "Sub.B".u']
     assert codes(s) == []
 
 
@@ -97,7 +97,7 @@ def test_reversed_through_a_nested_system_both_ways(tmp_path: FsPath) -> None:
         connection("Sub", "u", "src", "y") + connection("dst", "u", "Sub", "v"),
     )
     s = read(tmp_path, ssd(root))
-    assert sorted(flows(s)) == ["Sub.B.y -> dst.u", "src.y -> Sub.B.u"]
+    assert sorted(flows(s)) == ['"Sub.B".y -> dst.u', 'src.y -> "Sub.B".u']
     assert codes(s) == ["N503"]
     assert s.warnings[0].message.startswith("4 connection(s)")
 
@@ -130,7 +130,7 @@ def test_fan_out_through_a_system_input(tmp_path: FsPath) -> None:
         connection("src", "y", "Sub", "u") + connection("src", "y", "dst", "u"),
     )
     s = read(tmp_path, ssd(root))
-    assert flows(s) == ["src.y -> Sub.B1.u", "src.y -> Sub.B2.u", "src.y -> dst.u"]
+    assert flows(s) == ['src.y -> "Sub.B1".u', 'src.y -> "Sub.B2".u', "src.y -> dst.u"]
 
 
 def test_fan_in_is_refused(tmp_path: FsPath) -> None:

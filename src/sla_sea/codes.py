@@ -56,6 +56,8 @@ CODES: dict[str, str] = {
     "E215": "empty-processor",
     "E216": "invalid-initial-value",
     "E217": "ambiguous-constraint-kind",
+    "E218": "empty-step-range",
+    "E219": "untunable-step",
     # E3xx: constraint violations, reported by the checker.
     "E301": "max-latency-exceeded",
     "E302": "min-latency-not-reached",

@@ -7,8 +7,7 @@ reference resolves, every input port is fed by at most one dataflow, every
 model is mapped exactly once, and every timestep divides the periods of its
 models and their offsets minus its phase. Analyses therefore never re-check them.
 
-All types are frozen; lookup tables are built once in ``__post_init__`` and are
-excluded from comparison.
+All types are frozen; lookup tables, built in ``__post_init__``, are not compared.
 """
 
 from __future__ import annotations
@@ -17,10 +16,14 @@ from collections.abc import Callable, Mapping, Sequence, Sized
 from dataclasses import dataclass, field, replace
 from math import gcd
 from types import MappingProxyType
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from sla_sea.diagnostics import Diagnostic
+from sla_sea.names import endpoint, quote
 from sla_sea.source import Span
+
+if TYPE_CHECKING:
+    from fractions import Fraction
 
 #: A value a port holds before its producer first runs (``docs/semantics.md`` section 4).
 Value = float | int | bool | tuple[float, ...]
@@ -29,9 +32,8 @@ TIME_UNITS: tuple[str, ...] = ("s", "ms", "us", "ns")
 #: Ticks per second for each time unit (a trace's ``t`` column is in seconds).
 TICKS_PER_SECOND: dict[str, int] = {"s": 1, "ms": 1_000, "us": 1_000_000, "ns": 1_000_000_000}
 
-#: How values cross between processors (``docs/semantics.md``): at every step of the
-#: consumer (the paper's SEA), or only at step boundaries common to both processors
-#: (libcosim's fixed-step algorithm).
+#: How values cross between processors (``docs/semantics.md``): at every step of the consumer
+#: (the paper's SEA), or only at step boundaries common to both (libcosim's fixed step).
 EXCHANGES: tuple[str, ...] = ("every-step", "common-steps")
 
 
@@ -84,8 +86,9 @@ class Dataflow:
 
     @property
     def label(self) -> str:
-        """The canonical text form, ``producer.port -> consumer.port``."""
-        return f"{self.producer}.{self.output} -> {self.consumer}.{self.input}"
+        """The canonical text form, ``producer.port -> consumer.port`` (names quoted as
+        paths need: ``"Sub.C".u``)."""
+        return f"{endpoint(self.producer, self.output)} -> {endpoint(self.consumer, self.input)}"
 
     def __str__(self) -> str:
         return self.label
@@ -120,12 +123,7 @@ class Path:
     @property
     def label(self) -> str:
         """The path as written, else ``A -> B -> C`` (see :meth:`full_label` for ports)."""
-        if self.text is not None:
-            return self.text
-        parts = [self.hops[0].producer]
-        for hop in self.hops:
-            parts.append(hop.consumer)
-        return " -> ".join(parts)
+        return self.text if self.text is not None else " -> ".join(map(quote, self.models))
 
     @property
     def full_label(self) -> str:
@@ -141,22 +139,18 @@ def path_name(
     parallel: Callable[[Dataflow], bool],
     both: Callable[[str, str], bool],
 ) -> str:
-    """A path's name in the string form, which loads back as the same path.
-
-    ``A -> B -> C``, with the input port on every hop that has a parallel
-    dataflow (``parallel``): an input port is fed by one dataflow, so ``B.x``
-    selects the hop. A port that is both an input and an output of a model
-    inside the path (``both``) cannot be told apart in that form: the name is
-    then the list form, ``[A.t -> B.x, B.y -> C.b]``.
+    """A path's name, which loads back as the same path: ``A -> B -> C``, with the input port
+    on a hop that has a parallel dataflow (``B.x`` selects it); the list form
+    ``[A.t -> B.x, B.y -> C.b]`` when a port inside is both an input and an output (``both``).
     """
-    parts = [hops[0].producer]
+    parts = [quote(hops[0].producer)]
     for i, hop in enumerate(hops):
         if not parallel(hop):
-            parts.append(hop.consumer)
+            parts.append(quote(hop.consumer))
         elif i < len(hops) - 1 and both(hop.consumer, hop.input):
             return "[" + ", ".join(h.label for h in hops) + "]"
         else:
-            parts.append(f"{hop.consumer}.{hop.input}")
+            parts.append(endpoint(hop.consumer, hop.input))
     return " -> ".join(parts)
 
 
@@ -175,14 +169,8 @@ class LatencyConstraint:
 
 @dataclass(frozen=True, slots=True)
 class CoincidenceConstraint:
-    """The paths ending at ``consumer`` carry data of one origin instant.
-
-    The constraint is defined in ``docs/semantics.md``, section 6.
-
-    Either ``paths`` is given explicitly, or ``source`` names a model and the
-    group is every simple path from it to the consumer, optionally limited to
-    paths whose last hop enters one of the consumer's ``inputs``.
-    """
+    """The paths ending at ``consumer`` carry data of one origin instant (``docs/semantics.md``
+    6): ``paths`` given, or every simple path from ``source`` (into one of ``inputs``)."""
 
     name: str
     consumer: str
@@ -196,6 +184,32 @@ class CoincidenceConstraint:
 
 
 Constraint = LatencyConstraint | CoincidenceConstraint
+
+
+@dataclass(frozen=True, slots=True)
+class StepRange:
+    """One step a search may change (``tune:``): ``steps``, those in ``low..high`` the master
+    runs as written; ``members``, the simulators that take it (one attribute of the file,
+    or FMPy's one step), ``model`` first; ``source``, what it is, for messages."""
+
+    model: str
+    low: int
+    high: int
+    steps: tuple[int, ...]
+    span: Span | None = None
+    members: tuple[str, ...] = ()
+    source: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class Tuning:
+    """The ``tune:`` section: its steps, the master that runs them with its base step
+    (seconds), and the configuration the steps are written back to."""
+
+    ranges: tuple[StepRange, ...]
+    master: str = "libcosim"
+    base: Fraction | None = None
+    configuration: str | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -214,12 +228,12 @@ class Sla:
     warnings: tuple[Diagnostic, ...] = field(default=(), compare=False)
     #: Texts of the imported configuration files, by name, for diagnostics' snippets.
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
-    #: Models that step as FMUs (from a ``structure:``): their outputs after a step
-    #: are the state at the step's end, so reads also have an age in value time.
+    #: Models that step as FMUs (``structure:``): outputs are the state at a step's end.
     fmus: frozenset[str] = field(default=frozenset(), compare=False)
-    #: The SEA the configuration's co-simulation master executes (``structure:`` with
-    #: a master): checked when no mapping is given.
+    #: The SEA the configuration's master executes: checked when no mapping is given.
     execution: Execution | None = field(default=None, compare=False)
+    #: The step sizes a search may change (``tune:``), if the file says.
+    tuning: Tuning | None = field(default=None, compare=False)
     _by_name: Mapping[str, Model] = field(init=False, repr=False, compare=False)
     _feeding: Mapping[tuple[str, str], Dataflow] = field(init=False, repr=False, compare=False)
     _into: Mapping[str, tuple[Dataflow, ...]] = field(init=False, repr=False, compare=False)
@@ -319,10 +333,7 @@ class Processor:
 
     def entry_span(self, model: str) -> Span | None:
         """Where ``model`` is listed in this processor's order, if known."""
-        try:
-            i = self.order.index(model)
-        except ValueError:
-            return None
+        i = self.order.index(model) if model in self.order else len(self.entry_spans)
         return self.entry_spans[i] if i < len(self.entry_spans) else None
 
 
@@ -361,10 +372,10 @@ class Sea:
         return self._placement[model][1]
 
     def processor(self, name: str) -> Processor:
-        for p in self.processors:
-            if p.name == name:
-                return p
-        raise KeyError(name)
+        found = next((p for p in self.processors if p.name == name), None)
+        if found is None:
+            raise KeyError(name)
+        return found
 
 
 @dataclass(frozen=True, slots=True)
@@ -379,9 +390,7 @@ class Execution:
 
 def default_timestep(periods_and_offsets: tuple[int, ...]) -> int:
     """The paper's Listing 1 rule: the gcd of the periods and non-zero offsets."""
-    g = 0
-    for v in periods_and_offsets:
-        g = gcd(g, v)
+    g = gcd(*periods_and_offsets)
     return g if g > 0 else 1
 
 

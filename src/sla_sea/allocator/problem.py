@@ -17,6 +17,7 @@ from sla_sea.allocator import families as fam
 from sla_sea.allocator.config import AllocationOptions, option_problems
 from sla_sea.allocator.encoding import (
     ConstraintEncoding,
+    HopState,
     NoGood,
     candidate_timesteps,
     encode_constraint,
@@ -26,12 +27,12 @@ from sla_sea.allocator.encoding import (
 from sla_sea.allocator.milp import Milp
 from sla_sea.allocator.objective import add_objective, add_repair_objective, needed_pairs
 from sla_sea.allocator.pairs import add_pair_families, applies
+from sla_sea.allocator.verify import Verdict, problem_value, structural_problems, verify
 from sla_sea.model import Constraint, Dataflow, Processor, Sea, Sla, default_timestep
 
 
 class AllocationError(Exception):
     """The allocation request is invalid (unknown model, bad pin, ...) or cannot be verified."""
-
 
 
 @dataclass(slots=True)
@@ -48,7 +49,7 @@ class AllocationProblem:
     #: Unordered model pair (by model order) -> "first before second" binary.
     order: dict[tuple[str, str], int]
     #: ``(dataflow, delay)`` -> the coefficients of its 0/1 indicator.
-    indicator: dict[tuple[Dataflow, int], dict[int, float]]
+    indicator: dict[tuple[Dataflow, HopState], dict[int, float]]
     encodings: tuple[ConstraintEncoding, ...]
     near: Sea | None
     #: How many cut rows have been appended by the verification loop.
@@ -57,6 +58,35 @@ class AllocationProblem:
     def add_nogood(self, nogood: NoGood, name: str) -> None:
         """Forbid the delay assignment ``nogood`` (``not all of these together``)."""
         self.milp.add(fam.nogood_row(self.indicator, nogood), None, len(nogood) - 1, name)
+
+    # -- what the propose-verify-cut loop asks of a problem (``loop.Proposals``) --
+
+    @property
+    def lazy(self) -> bool:
+        """Some constraint is left to the cut loop (not encoded up front)."""
+        return any(not e.exact for e in self.encodings)
+
+    def propose(self, values: Sequence[float]) -> Sea:
+        return decode(self, values)
+
+    def judge(self, sea: Sea) -> Verdict:
+        """The checker's verdict on ``sea``, with the cuts for what fails.
+
+        Raises:
+            AllocationError: the checker cannot verify it, or it breaks the MILP's structure.
+        """
+        verdict = verify(self, sea)
+        if verdict.errors:
+            msg = "the checker cannot verify the proposed mapping: " + "; ".join(verdict.errors)
+            raise AllocationError(msg)
+        broken = structural_problems(self, sea)
+        if broken:
+            msg = "internal error: the decoded mapping breaks " + "; ".join(broken)
+            raise AllocationError(msg)
+        return verdict
+
+    def value(self, sea: Sea) -> float:
+        return problem_value(self, sea)
 
 
 def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str]) -> None:
@@ -93,7 +123,6 @@ def validate_request(sla: Sla, opts: AllocationOptions, processors: Sequence[str
         )
     if problems:
         raise AllocationError("; ".join(problems))
-
 
 
 def build_problem(
@@ -137,7 +166,9 @@ def build_problem(
     fam.add_placement(b)
 
     chosen = sla.constraints if constraints is None else tuple(constraints)
-    encodings = tuple(encode_constraint(sla, c, cands, phases=phases) for c in chosen)
+    encodings = tuple(
+        encode_constraint(sla, c, cands, phases=phases, exchange=opts.exchange) for c in chosen
+    )
     relevant: dict[Dataflow, None] = {}
     for enc in encodings:
         for h in enc.hops:
@@ -199,7 +230,8 @@ def decode(problem: AllocationProblem, values: Sequence[float]) -> Sea:
         phase = sla.model(order[0]).offset % ts
         given = ts != rule_ts or p in problem.options.timesteps or phase != 0
         procs.append(Processor(p, tuple(order), ts, timestep_given=given, phase=phase))
-    return Sea(problem.options.sea or f"{sla.name}-allocated", tuple(procs))
+    name = problem.options.sea or f"{sla.name}-allocated"
+    return Sea(name, tuple(procs), exchange=problem.options.exchange)
 
 
 def _topological(

@@ -24,19 +24,13 @@ from sla_sea.allocator.loop import SearchLoop
 from sla_sea.allocator.neighbourhood import improve
 from sla_sea.allocator.problem import (
     AllocationError,
+    AllocationProblem,
     build_problem,
     validate_request,
 )
 from sla_sea.allocator.progress import Progress
 from sla_sea.allocator.repair import distance, moves
-from sla_sea.allocator.result import (
-    ERROR,
-    FEASIBLE,
-    INFEASIBLE,
-    OPTIMAL,
-    UNKNOWN,
-    AllocationResult,
-)
+from sla_sea.allocator.result import ERROR, FEASIBLE, INFEASIBLE, OPTIMAL, UNKNOWN, AllocationResult
 from sla_sea.allocator.verify import max_load, primary_value, traffic
 from sla_sea.allocator.warm import LARGE_CELLS, first_incumbent, warm_start
 from sla_sea.analysis.report import Report
@@ -45,6 +39,7 @@ from sla_sea.model import Constraint, Sea, Sla
 #: Above this many model-processor pairs (with a time limit and a verified
 #: incumbent), the exact search is skipped: gen1000 x 16 is 16 000.
 MAX_CELLS = LARGE_CELLS
+_Loop = SearchLoop[AllocationProblem]
 
 
 def _processors(opts: AllocationOptions, near: Sea | None) -> tuple[str, ...]:
@@ -117,11 +112,14 @@ def _repair_options(opts: AllocationOptions, near: Sea) -> AllocationOptions:
     fixed = {p.name: p.timestep for p in near.processors if p.timestep_given}
     # A phased processor's fixed timestep needs phases, or it forbids its own models.
     phased = opts.phases or any(p.phase for p in near.processors)
+    # The mapping's exchange is its platform's (libcosim transfers at common steps).
+    exchange = "common-steps" if near.exchange == "common-steps" else opts.exchange
     return replace(
         opts,
         timesteps={**fixed, **opts.timesteps},
         sea=opts.sea or f"{near.name}-repaired",
         phases=phased,
+        exchange=exchange,
     )
 
 
@@ -222,7 +220,7 @@ def _allocate_once(
     return _no_mapping(status, loop, result, sla, opts, processors, deadline, explain=explain)
 
 
-def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | None]:
+def _search(loop: _Loop, solver: str) -> tuple[str, Sea | None, Report | None]:
     """Run the loop (unless there is nothing to run); Ctrl-C keeps the best verified mapping."""
     try:
         if solver != "none" and not loop.interrupted:
@@ -235,7 +233,7 @@ def _search(loop: SearchLoop, solver: str) -> tuple[str, Sea | None, Report | No
     return FEASIBLE, best.sea, best.report
 
 
-def _note(status: str, loop: SearchLoop, solver: str, gap: float | None, objective: str) -> str:
+def _note(status: str, loop: _Loop, solver: str, gap: float | None, objective: str) -> str:
     """What is true of a verified mapping whose optimality the solver did not prove."""
     last = loop.last
     if loop.interrupted:
@@ -267,7 +265,7 @@ def _note(status: str, loop: SearchLoop, solver: str, gap: float | None, objecti
 
 def _no_mapping(  # noqa: PLR0917 - the run's pieces, handed over once
     status: str,
-    loop: SearchLoop,
+    loop: _Loop,
     result: Callable[..., AllocationResult],
     sla: Sla,
     opts: AllocationOptions,
@@ -353,6 +351,7 @@ def allocate(
     partitioner: str | None = None,
     explain: bool = True,
     phases: bool | None = None,
+    exchange: str | None = None,
 ) -> AllocationResult:
     """Choose a processor and an order for every model so that every constraint holds.
 
@@ -388,6 +387,7 @@ def allocate(
         timesteps=dict(timesteps) if timesteps is not None else None,
         timestep_rule=timestep_rule,
         phases=phases,
+        exchange=exchange,
         time_limit=time_limit,
         mip_gap=mip_gap,
         solver=solver,

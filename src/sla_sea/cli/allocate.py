@@ -11,6 +11,7 @@ import sys
 from typing import Any
 
 from sla_sea import __version__
+from sla_sea.cli import tune
 from sla_sea.cli.options import assignment, name_list, positive_number, whole
 
 OBJECTIVE_TEXT = {
@@ -37,6 +38,19 @@ def _add_count_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--exact", action="store_true", default=None, help="exactly N processors (the default)"
+    )
+
+
+def _add_timing_options(p: argparse.ArgumentParser) -> None:
+    """How the processors' clocks are chosen, and how they exchange values."""
+    p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
+    p.add_argument(
+        "--phases", action="store_true", default=None, help="processors may get a phase"
+    )
+    p.add_argument(
+        "--exchange",
+        choices=("every-step", "common-steps"),
+        help="how processors exchange values (common-steps: libcosim's rule; default every-step)",
     )
 
 
@@ -92,10 +106,7 @@ def add_parser(sub: Any) -> None:
         metavar="PROCESSOR=TS",
         help="fix a timestep",
     )
-    p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
-    p.add_argument(
-        "--phases", action="store_true", default=None, help="processors may get a phase"
-    )
+    _add_timing_options(p)
     p.add_argument(
         "--time-limit", type=positive_number, metavar="SECONDS", help="solver time budget"
     )
@@ -119,6 +130,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--sea-name", help="name of the generated SEA")
     p.add_argument("-o", "--output", help="write the mapping here (default, `-`: stdout)")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the outcome line")
+    tune.add_options(p)
 
 
 def _pairs(items: list[str], what: str) -> dict[str, str]:
@@ -192,6 +204,7 @@ def _options(args: argparse.Namespace, near: Any, config: Any) -> Any:
         timesteps={**base.timesteps, **timesteps} if timesteps else None,
         timestep_rule=args.timestep_rule,
         phases=args.phases,
+        exchange=args.exchange,
         time_limit=args.time_limit,
         sea=args.sea_name,
         solver=args.solver,
@@ -209,10 +222,12 @@ def _run(args: argparse.Namespace) -> int:
     # Before any work: the solver stack is an extra (exit 2, one line naming it).
     for name in ("numpy", "scipy", "cvxpy", "highspy"):
         require(name, purpose="`sla allocate`", extra="allocate")
-    problem = _check_numbers(args)
+    problem = _check_numbers(args) or tune.misused(args)
     if problem:
         sys.stderr.write(f"error: {problem}\n")
         return 2
+    if args.tune_steps:
+        return tune.run(args)
     # Bad input (the options file too): the same located report with snippets as
     # every command (app layer).
     inputs, config = load_allocation(args.model, args.near, args.config)

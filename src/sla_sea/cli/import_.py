@@ -118,7 +118,9 @@ def run(args: argparse.Namespace) -> int:
     if report.diagnostics or unit is None:
         sys.stderr.write(render_diagnostics(report.diagnostics, structure.sources) + "\n")
         return 2
-    name = args.name or _ident(FsPath(args.config).stem)
+    config = FsPath(args.config)
+    # The SLA's name is the file's as spelt; a stem of blanks is no name (`sla:` refuses it).
+    name = args.name or (config.stem if config.stem.strip() else config.name)
     warnings = [*(merged(structure, plan) if plan else structure.warnings), *notes]
     if plan:
         warnings += _future(applied, unit, timed, name, plan)
@@ -254,7 +256,3 @@ def _future(
     sea = plan.sea(unit, Reporter())
     return future_warnings(sla, sea) if sea is not None else []
 
-
-def _ident(stem: str) -> str:
-    text = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in stem)
-    return text if text and not text[0].isdigit() else f"_{text}"

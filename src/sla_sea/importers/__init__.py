@@ -16,6 +16,7 @@ imports no FMI package. Every problem is a located
 Modules by job: ``xmlsafe`` (hardened, located XML), ``archive`` (bounded zip
 members in memory), ``units`` (exact seconds, parsed in bounded time),
 ``structure`` (the result), ``checks`` (references, directions, wiring),
+``naming`` (each element's name checked once, nested names flattened once),
 ``fmu``, ``osp``, ``ospgroups``,
 ``ssp`` (the readers; ``ssp_connections``: SSP's direction rules and paths
 through systems; ``ssp_steps``: the tools' step-size annotations), ``to_sla``

@@ -14,11 +14,13 @@ from fractions import Fraction
 from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic, Label, LoadError, Severity
+from sla_sea.importers.naming import Naming
 from sla_sea.importers.structure import Component, Connection, Connector, Structure, Timing
 from sla_sea.importers.units import parse_time, quote
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
 from sla_sea.loading.suggest import did_you_mean
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 #: FMI 2 / SSP 1 type names and their FMI 3 / SSP 2 spellings, for the mismatch warning.
@@ -136,8 +138,14 @@ class Builder:
         #: Inputs no model feeds but something else does (the system's own input, a
         #: parameter): what feeds them, for W404.
         self.fed_by: dict[tuple[str, str], str] = {}
+        #: The names accepted and refused (E113, E114): `Naming.claim` for nested elements.
+        self.names = Naming(report)
 
     def add(self, component: Component, *, ports_known: bool = True) -> None:
+        named = self.names.component(component)
+        if named is None:
+            return
+        component = named
         first = self.components.get(component.name)
         if first is not None:
             self.report.error(
@@ -161,6 +169,8 @@ class Builder:
             ports[port.name] = port
 
     def _connector(self, end: End, kind: str | None) -> Connector | None:
+        if self.names.skipped(end.element, end.connector):
+            return None
         ports = self.ports.get(end.element)
         if ports is None:
             self.report.error(
@@ -177,6 +187,8 @@ class Builder:
             found = Connector(end.connector, "output", None, end.span)
             ports[end.connector] = found
         if found is None and end.element in self.inferred and kind is not None:
+            if not self.names.port(end.element, end.connector, end.span):
+                return None
             found = Connector(end.connector, kind, None, end.span)  # type: ignore[arg-type]
             ports[end.connector] = found
         if found is None:
@@ -213,10 +225,10 @@ class Builder:
             self.warnings.append(
                 warning(
                     "W421",
-                    f"`{a.element}.{a.connector}` is listed first, so the element order makes it"
-                    f" the source, but an earlier connection makes `{end.element}.{end.connector}`"
-                    f" an {kind}:"
-                    f" read as `{b.element}.{b.connector} -> {a.element}.{a.connector}`",
+                    f"`{endpoint(a.element, a.connector)}` is listed first, so the element order"
+                    " makes it the source, but an earlier connection makes"
+                    f" `{endpoint(end.element, end.connector)}` an {kind}: read as"
+                    f" `{endpoint(b.element, b.connector)} -> {endpoint(a.element, a.connector)}`",
                     span,
                     "listed against the order",
                     "provide the FMUs (libcosim takes the direction from their causality),"
@@ -254,7 +266,8 @@ class Builder:
             kind = ca.kind if ca.kind != "output" else cb.kind
             self.report.error(
                 "E204",
-                f"connection `{a.element}.{a.connector} -> {b.element}.{b.connector}` joins"
+                f"connection `{endpoint(a.element, a.connector)} ->"
+                f" {endpoint(b.element, b.connector)}` joins"
                 f" {ca.kind} to {cb.kind}",
                 wrong.span,
                 f"{kind} here",
@@ -266,7 +279,7 @@ class Builder:
         if first is not None:
             self.report.error(
                 "E206",
-                f"input `{b.element}.{b.connector}` is fed by two connections",
+                f"input `{endpoint(b.element, b.connector)}` is fed by two connections",
                 span,
                 "second connection",
                 secondary=[Label(first.span, "first connection")],
@@ -307,7 +320,7 @@ class Builder:
                         self.warnings.append(
                             warning(
                                 "W404",
-                                f"input `{name}.{c.name}` is not connected"
+                                f"input `{endpoint(name, c.name)}` is not connected"
                                 + (f" to a model: {by}" if by else ""),
                                 c.span,
                                 "unconnected",

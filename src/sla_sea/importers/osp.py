@@ -29,6 +29,7 @@ from sla_sea.importers.units import quote, show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.files import LoadLimits
 from sla_sea.loading.reporter import Reporter
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 _TOP = frozenset(
@@ -310,8 +311,8 @@ def _check_hints(ends: list[Element], made: Connection, b: Builder) -> bool:
             b.warnings.append(
                 warning(
                     "W421",
-                    f'`{name[0]}.{name[1]}` says `causality="{said}"`, but the connection is'
-                    f" read as `{made.label}`, which makes it an {role}",
+                    f"`{endpoint(name[0] or '', name[1] or '')}` says `causality=\"{said}\"`,"
+                    f" but the connection is read as `{made.label}`, which makes it an {role}",
                     var.span,
                     "contradicts the direction read",
                     "libcosim takes the direction from the FMUs' causality, not from this"
@@ -344,7 +345,8 @@ def _group_connection(
         b.warnings.append(
             warning(
                 "W402",
-                f"`VariableGroupConnection` `{sa}.{na}` <-> `{sb}.{nb}` is not connected: it"
+                f"`VariableGroupConnection` `{endpoint(sa, na)}` <-> `{endpoint(sb, nb)}` is not"
+                f" connected: it"
                 f" needs the FMU of `{missing}` and its `_OspModelDescription.xml`",
                 conn.span,
                 "not resolved",
@@ -357,7 +359,7 @@ def _group_connection(
     if isinstance(pairs, str):
         b.report.error(
             "E124",
-            f"variable groups `{sa}.{na}` and `{sb}.{nb}` do not match: {pairs}",
+            f"variable groups `{endpoint(sa, na)}` and `{endpoint(sb, nb)}` do not match: {pairs}",
             conn.span,
             "groups of different sizes",
             help="libcosim pairs nested groups and variables by position",

@@ -1,7 +1,7 @@
 """SSP 1.0/2.0 ``.ssd`` (standalone or in an ``.ssp`` zip): components and connections.
 
 Nested systems are flattened: a component ``C`` of the nested system ``Sub``
-becomes the model ``Sub.C``. Connections are read by the standard
+becomes the model ``Sub.C`` (``structure.flat_name``). Connections are read by the standard
 (:mod:`~sla_sea.importers.ssp_connections`): their direction comes from the
 connectors' kinds, and those that pass through systems' own connectors or a
 signal dictionary are followed to the components at both ends, so each SLA
@@ -33,10 +33,11 @@ from sla_sea.importers.ssp_steps import (
     system_step,
     variable_step_warning,
 )
-from sla_sea.importers.structure import Component, Connector, Structure, Timing
+from sla_sea.importers.structure import Component, Connector, Structure, Timing, flat_name
 from sla_sea.importers.units import show
 from sla_sea.importers.xmlsafe import Element
 from sla_sea.loading.reporter import Reporter
+from sla_sea.names import endpoint
 
 _PORT_KINDS = ("input", "output")
 _QUIET = frozenset(
@@ -113,7 +114,8 @@ def read_ssd(
     ctx.solvers = named_solvers(system, report)
     _system(system, "", ctx, _Enclosing())
     resolve(ctx.g, b)
-    if ctx.defaulted and default_step is not None:
+    # (A component refused for its name is in no note: its error says why.)
+    if ctx.defaulted and default_step is not None and ctx.defaulted[0] in b.components:
         b.warnings.append(
             note(
                 "N501",
@@ -128,9 +130,9 @@ def read_ssd(
     return b.finish(ctx.osp)
 
 
-def _system(system: Element, prefix: str, ctx: _Ctx, outer: _Enclosing) -> None:
+def _system(system: Element, here: str, ctx: _Ctx, outer: _Enclosing) -> None:
+    """Read ``system``, whose flat name is ``here`` (``""`` for the root)."""
     b = ctx.b
-    here = prefix.rstrip(".")
     enclosing = _step_of(system, here, ctx, outer)
     own: dict[str, Declared] = {}
     for conn in _children(system, "Connectors"):
@@ -144,15 +146,21 @@ def _system(system: Element, prefix: str, ctx: _Ctx, outer: _Enclosing) -> None:
     names: dict[str, tuple[str, str]] = {}
     for element in _children(system, "Elements"):
         name = element.get("name") or ""
+        # Components and systems claim their flat names; a refused one (E113, E114) is
+        # reported there, once.
+        if element.tag in ("Component", "System"):
+            flat = b.names.claim(here, name, element.tag.lower(), element.span)
+        else:
+            flat = flat_name(here, name)
         if element.tag == "Component":
-            names[name] = ("comp", prefix + name)
-            _component(element, prefix + name, ctx, enclosing)
+            names[name] = ("comp", flat)
+            _component(element, flat, ctx, enclosing)
         elif element.tag == "System":
-            names[name] = ("sys", prefix + name)
-            _system(element, prefix + name + ".", ctx, enclosing)
+            names[name] = ("sys", flat)
+            _system(element, flat, ctx, enclosing)
         elif element.tag == "SignalDictionaryReference":
-            names[name] = ("dict", prefix + (element.get("dictionary") or ""))
-            b.ignored.append(f"signal dictionary reference `{prefix}{name}`")
+            names[name] = ("dict", flat_name(here, element.get("dictionary") or ""))
+            b.ignored.append(f"signal dictionary reference `{flat}`")
         else:
             b.warnings.append(
                 unknown_construct(element, f"the elements of `{here or 'the system'}`")
@@ -252,12 +260,12 @@ def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) ->
         if kind in _PORT_KINDS:
             connectors.append(Connector(cname, kind, _type(conn), conn.span))  # type: ignore[arg-type]
         elif kind in KINDS:
-            b.ignored.append(f"{kind} `{name}.{cname}`")
+            b.ignored.append(f"{kind} `{endpoint(name, cname)}`")
         elif kind != "unspecified":
             b.warnings.append(
                 warning(
                     "W402",
-                    f"connector `{name}.{cname}` of kind `{kind}` is not modelled",
+                    f"connector `{endpoint(name, cname)}` of kind `{kind}` is not modelled",
                     conn.span,
                     "ignored",
                     "SSP connector kinds are input, output, parameter, calculatedParameter,"
@@ -272,7 +280,7 @@ def _component(element: Element, name: str, ctx: _Ctx, enclosing: _Enclosing) ->
         b.ignored.extend(info.ignored)
     _unused(element, f"component `{name}`", b)
     for conn in _children(element, "Connectors"):
-        _unused(conn, f"connector `{name}.{conn.get('name') or ''}`", b)
+        _unused(conn, f"connector `{endpoint(name, conn.get('name') or '')}`", b)
     known = bool(declared) or info is not None
     if not declared and info is not None:
         connectors = list(info.connectors)

@@ -26,8 +26,9 @@ from typing import Literal
 
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.importers.checks import Builder, End, note, warning
-from sla_sea.importers.structure import Connector
+from sla_sea.importers.structure import Connector, flat_name
 from sla_sea.loading.suggest import did_you_mean
+from sla_sea.names import endpoint, quote
 from sla_sea.source import Span
 
 Owner = Literal["System", "Element"]
@@ -311,7 +312,7 @@ def _dataflow(source: Node, dest: Node, span: Span, g: Graph, b: Builder) -> Non
                 b.warnings.append(
                     warning(
                         "W402",
-                        f"connector `{node[1]}.{node[2]}` is of kind `inout`, meant for"
+                        f"connector `{endpoint(node[1], node[2])}` is of kind `inout`, meant for"
                         f" signal dictionaries; it is read as an {role}",
                         declared.span,
                         "inout",
@@ -326,14 +327,14 @@ def _describe(end: _End) -> str:
     kind = end.kind or "undeclared"
     if end.owner == "System":
         return f"the system's own {kind} `{end.node[2]}`"
-    return f"the {kind} `{end.node[1]}.{end.node[2]}`"
+    return f"the {kind} `{endpoint(end.node[1], end.node[2])}`"
 
 
 def _qualified(system: str, element: str) -> str:
-    return f"{system}.{element}" if system else element
+    return flat_name(system, element)
 
 
 def _show(end: RawEnd, system: str) -> str:
     if not end.element:
-        return f"{system or 'system'}.{end.connector}" if system else end.connector
-    return f"{_qualified(system, end.element)}.{end.connector}"
+        return endpoint(system, end.connector) if system else quote(end.connector)
+    return endpoint(_qualified(system, end.element), end.connector)

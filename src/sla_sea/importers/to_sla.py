@@ -11,8 +11,6 @@ does not run. Only the times used choose the unit: an FMU's unused
 
 from __future__ import annotations
 
-import json
-import re
 from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
@@ -23,6 +21,7 @@ from sla_sea.importers.structure import Component, Structure, Timing
 from sla_sea.importers.units import coarsest_unit, show, to_ticks
 from sla_sea.loading.reporter import Reporter
 from sla_sea.model import Dataflow, Model, Port
+from sla_sea.names import yaml_text
 from sla_sea.source import Span
 
 #: Largest tick count: the 64-bit logical time of the YAML files.
@@ -160,7 +159,7 @@ def _timed(
 
 def _key(name: str) -> str:
     """A component name as a YAML key of a flow mapping (quoted where YAML needs it)."""
-    return name if re.fullmatch(r"\w[\w.-]*(?: [\w.-]+)*", name) else json.dumps(name)
+    return yaml_text(name)
 
 
 def _ticks(seconds: Fraction, unit: str, span: Span, what: str, report: Reporter) -> int | None:

@@ -35,6 +35,8 @@ class Element:
     text: str = ""
     #: Warnings about the document as a whole (set on the root only).
     notes: tuple[Diagnostic, ...] = ()
+    #: Byte offset of the start tag's ``<`` in the document (for edits in place).
+    offset: int = -1
     #: Children by tag, for ``find``: built on the first lookup, since most elements
     #: (leaves, the thousands of variables of a model description) are never searched.
     _index: dict[str, list[Element]] | None = field(
@@ -78,6 +80,7 @@ class _Open:
     span: Span
     children: list[Element] = field(default_factory=list)
     text: list[str] = field(default_factory=list)
+    offset: int = -1
 
 
 def _split(name: str) -> tuple[str, str]:
@@ -157,7 +160,8 @@ class _Tree:
         uri, local = self.split(name)
         if any(" " in k or ":" in k for k in attrs):
             attrs = {self.split(k)[1]: v for k, v in attrs.items()}
-        self.stack.append(_Open(local, uri, attrs, self.tag_span()))
+        offset = self.parser.CurrentByteIndex
+        self.stack.append(_Open(local, uri, attrs, self.tag_span(), offset=offset))
 
     def end(self, _name: str) -> None:
         node = self.stack.pop()
@@ -168,6 +172,7 @@ class _Tree:
             tuple(node.children),
             node.span,
             "".join(node.text).strip(),
+            offset=node.offset,
         )
         if self.stack:
             self.stack[-1].children.append(element)

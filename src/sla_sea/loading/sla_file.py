@@ -55,6 +55,7 @@ _SLA_KEYS: Final = (
     "periods",
     "master",
     "base_step",
+    "tune",
 )
 MINIMAL_SLA: Final = ("sla: example", "time_unit: ms", "models: {A: {period: 10}}")
 
@@ -109,6 +110,12 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
         constraints_node = fields.get("constraints")
         if constraints_node is not None:
             constraints = self._constraints(constraints_node)
+        tune_node = fields.get("tune")
+        tuning = None
+        if tune_node is not None and (structure_node is None or self.imported is not None):
+            from sla_sea.loading.tune_section import read_tune  # noqa: PLC0415 - as `structure:`
+
+            tuning = read_tune(self, tune_node, fields.keys["tune"].span, unit_node is not None)
         if self.report.count or name is None or self.unit is None:
             return None
         imported = self.imported
@@ -123,9 +130,10 @@ class SlaLoader(ModelsReader, DataflowsReader, ConstraintsReader):
             time_unit=self.unit,
             models=(*imported.models.values(), *self.models) if imported else tuple(self.models),
             warnings=imported.structure.warnings if imported else (),
-            fmus=frozenset(imported.models) if imported else frozenset(),
+            fmus=frozenset(imported.models if imported else ()) | frozenset(self.fmu_models),
             execution=execution,
             sources=self.sources,
+            tuning=tuning,
             dataflows=tuple(self.dataflows),
             constraints=constraints,
             description=description,

@@ -21,6 +21,7 @@ from sla_sea.model import (
     Port,
     Value,
 )
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 _MODEL_KEYS: Final = (
@@ -32,6 +33,7 @@ _MODEL_KEYS: Final = (
     "cost",
     "kind",
     "description",
+    "fmu",
 )
 _KINDS: Final = ("continuous", "discrete")
 
@@ -125,6 +127,8 @@ class ModelsReader(SlaReader):
         )
         cost = self.number(f.values["cost"], f"`cost` of `{name}`", "cost") if "cost" in f else None
         kind = self.choice(f.values["kind"], f"`kind` of `{name}`", _KINDS) if "kind" in f else None
+        if "fmu" in f and self._flag(f.values["fmu"], f"`fmu` of `{name}`"):
+            self.fmu_models.add(name)
         description = (
             self.string(f.values["description"], f"`description` of `{name}`")
             if "description" in f
@@ -220,8 +224,8 @@ class ModelsReader(SlaReader):
             if parsed is None:
                 self.report.error(
                     "E216",
-                    f"initial value of `{model}.{port}` must be a number, a boolean or a list of"
-                    f" numbers, not {kind_name(value)}",
+                    f"initial value of `{endpoint(model, port)}` must be a number, a boolean or"
+                    f" a list of numbers, not {kind_name(value)}",
                     value.span,
                     "invalid initial value",
                     help=f"write e.g. `{port}: 0` or `{port}: [0.0, 0.0]`",
@@ -282,7 +286,28 @@ class ModelsReader(SlaReader):
         if "initial" in f:
             initial: Mapping[str, Value] = self._initial(name, f.values["initial"], inputs, outputs)
             changes["initial"] = MappingProxyType(dict(initial))
+        if "fmu" in f and self._flag(f.values["fmu"], f"`fmu` of `{name}`") is False:
+            self.report.error(
+                "E127",
+                f"`{name}` comes from the configuration, whose models step as FMUs",
+                f.values["fmu"].span,
+                "contradicts the configuration",
+                help="remove `fmu: false`",
+            )
         imported.models[name] = replace(base, **changes)  # type: ignore[arg-type]
+
+    def _flag(self, node: YNode, what: str) -> bool | None:
+        """`true` or `false` (E104 for anything else)."""
+        if isinstance(node, YScalar) and node.tag == "bool":
+            return bool(node.value)
+        self.report.error(
+            "E104",
+            f"{what} must be `true` or `false`, not {kind_name(node)}",
+            node.span,
+            "expected a boolean",
+            help="write `fmu: true`",
+        )
+        return None
 
     def _new_ports(
         self, base: Model, values: Mapping[str, YNode]
@@ -301,7 +326,8 @@ class ModelsReader(SlaReader):
                 if first is not None:
                     self.report.error(
                         "E127",
-                        f"port `{base.name}.{port}` is already declared by the configuration",
+                        f"port `{endpoint(base.name, port)}` is already declared by the"
+                        " configuration",
                         item.span,
                         "declared again here",
                         secondary=[Label(first.span, "declared here")] if first.span else [],

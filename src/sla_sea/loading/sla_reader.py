@@ -33,6 +33,9 @@ class Imported:
     names: set[str] = field(default_factory=set)
     #: What the configuration's master executes, if a master applies.
     plan: Plan | None = None
+    #: The configuration as its file writes it, before the master's periods (``tune:``
+    #: reads where each step is written).
+    written: Structure | None = None
 
 
 class SlaReader(Reader):
@@ -56,6 +59,8 @@ class SlaReader(Reader):
         self.sources: dict[str, str] = {}
         self.infos: dict[str, ModelInfo] = {}
         self.models: list[Model] = []
+        #: Models the file says step as FMUs (`fmu: true`): reads from them have a value time.
+        self.fmu_models: set[str] = set()
         self.graph = Graph(self.infos)
         self.dataflows: list[Dataflow] = []
         self.fed: dict[tuple[str, str], Dataflow] = {}

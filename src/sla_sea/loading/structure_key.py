@@ -75,6 +75,7 @@ def read_key(
         loader.sources.update(exc.sources)
         return None
     loader.sources.update(structure.sources)
+    as_written = structure
     planned = master_plan(loader, structure, *master_nodes)
     if planned is None:
         return None
@@ -95,7 +96,7 @@ def read_key(
         return None
     if notes:
         structure = replace(structure, warnings=(*structure.warnings, *notes))
-    imported = Imported(structure, plan=plan)
+    imported = Imported(structure, plan=plan, written=as_written)
     for m in models(structure, timed):
         m = plan.with_initial(m) if plan else m  # noqa: PLW2901 - the master's initial values
         imported.models[m.name] = m

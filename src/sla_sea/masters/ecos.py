@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from typing import Final
 
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.importers.structure import Structure, Timing
@@ -32,6 +33,9 @@ from sla_sea.masters.plan import (
     warning,
 )
 
+#: How values cross between components under ecos (the SEA's `exchange`).
+EXCHANGE: Final = "every-step"
+
 COMMENT = (
     "# What Ecos's fixed-step algorithm executes: every component steps every",
     "# max(1, ceil(hint / base)) base steps (in floating point), and after every",
@@ -45,6 +49,17 @@ def factor(hint: Fraction | None, base: Fraction) -> int:
     if hint is None:
         return 1
     return max(1, math.ceil(float(hint) / float(base)))
+
+
+def period(asked: Fraction | None, base: Fraction) -> Fraction:
+    """The period Ecos steps a component at whose file asks ``asked`` (None: no hint)."""
+    return factor(asked, base) * base
+
+
+def timestep(_step: Fraction, base: Fraction) -> Fraction:
+    """The timestep of a component's logical processor: the base step, after which Ecos
+    copies every connection."""
+    return base
 
 
 def plan(
@@ -85,25 +100,24 @@ def plan(
     steps = []
     for c in structure.components:
         asked = own_step(structure, c)
-        f = factor(asked.seconds if asked else None, seconds)
-        period = f * seconds
+        runs = period(asked.seconds if asked else None, seconds)
         if asked is None:
-            unused = unused_fmu_step("Ecos", c, period)
+            unused = unused_fmu_step("Ecos", c, runs)
             warnings.extend([unused] if unused else [])
             origin = "base step (Ecos's step for a component without `StepSizeHint`)"
-            timing = Timing(period, c.span, origin)
+            timing = Timing(runs, c.span, origin)
         else:
-            rounded = period != asked.seconds
+            rounded = runs != asked.seconds
             origin = f"{asked.origin} as Ecos rounds it" if rounded else asked.origin
-            timing = Timing(period, asked.span, origin)
+            timing = Timing(runs, asked.span, origin)
             if rounded:
-                warnings.append(_rounded(c.name, asked, seconds, f))
-        steps.append(ModelStep(c.name, timing, seconds))
+                warnings.append(_rounded(c.name, asked, seconds, factor(asked.seconds, seconds)))
+        steps.append(ModelStep(c.name, timing, timestep(runs, seconds)))
     return Plan(
         master="ecos",
         default_for=default_for,
         steps=tuple(steps),
-        exchange="every-step",
+        exchange=EXCHANGE,
         base=seconds,
         initial={},
         warnings=tuple(warnings),

@@ -15,6 +15,7 @@ FMPy 0.3 mis-wires a declared input connector that no connection feeds
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Final
 
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.importers.structure import Connection, Structure, Timing
@@ -29,16 +30,30 @@ from sla_sea.masters.plan import (
     step_warning,
     warning,
 )
+from sla_sea.names import endpoint
 from sla_sea.source import Span
 
 #: ``simulate_ssp``'s ``step_size`` when none is given: ``stop_time * 1e-2``, stop_time 1 s.
 DEFAULT_STEP = Fraction(1, 100)
+
+#: How values cross between components under fmpy (the SEA's `exchange`).
+EXCHANGE: Final = "every-step"
 
 COMMENT = (
     "# What FMPy's simulate_ssp executes: every component steps at every step_size,",
     "# and connections are copied after all of them stepped (Jacobi): a step at t",
     "# reads the producer's step at t - step_size; connected inputs read 0.0 at t = 0.",
 )
+
+
+def period(_asked: Fraction | None, base: Fraction) -> Fraction:
+    """The period FMPy steps a component at, whatever its file asks: the one ``step_size``."""
+    return base
+
+
+def timestep(step: Fraction, _base: Fraction) -> Fraction:
+    """The timestep of a component's logical processor: the one step."""
+    return step
 
 
 def plan(
@@ -91,14 +106,15 @@ def plan(
                     "run FMPy with the step this component needs, or accept it in the constraints",
                 )
             )
-        steps.append(ModelStep(c.name, Timing(h, c.span, "FMPy `step_size`"), h))
+        runs = period(asked.seconds if asked else None, h)
+        steps.append(ModelStep(c.name, Timing(runs, c.span, "FMPy `step_size`"), timestep(runs, h)))
     warnings.extend(_zeroed(structure.connections))
     warnings.extend(_unfed(structure))
     return Plan(
         master="fmpy",
         default_for=default_for,
         steps=tuple(steps),
-        exchange="every-step",
+        exchange=EXCHANGE,
         base=h,
         initial={(c.start, c.output): 0.0 for c in structure.connections},
         warnings=tuple(warnings),
@@ -113,12 +129,13 @@ def _zeroed(connections: tuple[Connection, ...]) -> list[Diagnostic]:
         readers.setdefault((conn.start, conn.output), []).append(conn)
     found = []
     for (start, output), conns in readers.items():
-        inputs = ", ".join(f"`{c.end}.{c.input}`" for c in conns)
+        inputs = ", ".join(f"`{endpoint(c.end, c.input)}`" for c in conns)
         found.append(
             warning(
                 "W409",
                 f"FMPy writes 0.0 into {inputs} before the first step, not the initialised"
-                f" output of `{start}.{output}`: the SLA gives `{start}.{output}` `initial: 0`",
+                f" output of `{endpoint(start, output)}`: the SLA gives"
+                f" `{endpoint(start, output)}` `initial: 0`",
                 conns[0].span,
                 "reads 0.0 at t = 0",
                 "make the consumers cope with 0.0 at the start, or run under a master that"
@@ -135,7 +152,8 @@ def _unfed(structure: Structure) -> list[Diagnostic]:
     return [
         warning(
             "W411",
-            f"input connector `{comp.name}.{port.name}` is declared but not connected: FMPy 0.3"
+            f"input connector `{endpoint(comp.name, port.name)}` is declared but not connected:"
+            " FMPy 0.3"
             " either stops (UnboundLocalError in `get_connections`) or feeds it from the"
             " producer of the connection it found before it",
             port.span,

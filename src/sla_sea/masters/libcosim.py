@@ -13,6 +13,7 @@ boundaries common to both simulators: ``exchange: common-steps``.
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Final
 
 from sla_sea.diagnostics import Diagnostic
 from sla_sea.importers.structure import Structure, Timing
@@ -34,6 +35,9 @@ from sla_sea.source import Span
 DEFAULT_OSP_BASE = Fraction(1, 10)
 NS = 10**9
 
+#: How values cross between components under libcosim (the SEA's `exchange`).
+EXCHANGE: Final = "common-steps"
+
 COMMENT = (
     "# What libcosim's fixed-step algorithm executes: every simulator steps on its",
     "# own at its stepSize, and values cross between simulators only at step",
@@ -49,6 +53,18 @@ def to_ns(seconds: Fraction) -> int:
 def decimation(step: Fraction, base: Fraction) -> int:
     """How many base steps one step of a simulator lasts: ``max(1, step_ns // base_ns)``."""
     return max(1, to_ns(step) // to_ns(base))
+
+
+def period(asked: Fraction | None, base: Fraction) -> Fraction:
+    """The period libcosim steps a simulator at whose file asks ``asked`` (None: no step
+    of its own, so every base step), on base step ``base``."""
+    base_ns = to_ns(base)
+    return Fraction((1 if asked is None else decimation(asked, base)) * base_ns, NS)
+
+
+def timestep(step: Fraction, _base: Fraction) -> Fraction:
+    """The timestep of a simulator's logical processor: its own step."""
+    return step
 
 
 def plan(
@@ -84,26 +100,24 @@ def plan(
     step_word = "`stepSize`" if structure.format == "osp" else "`StepSizeHint`"
     for c in structure.components:
         asked = own_step(structure, c)
+        runs = period(asked.seconds if asked else None, seconds)
         if asked is None:
-            period = Fraction(base_ns, NS)
-            unused = unused_fmu_step("libcosim", c, period)
+            unused = unused_fmu_step("libcosim", c, runs)
             warnings.extend([unused] if unused else [])
             origin = "base step (libcosim's step for a simulator without one of its own)"
-            timing = Timing(period, c.period.span if c.period else c.span, origin)
+            timing = Timing(runs, c.period.span if c.period else c.span, origin)
         else:
-            factor = decimation(asked.seconds, seconds)
-            period = Fraction(factor * base_ns, NS)
-            rounded = period != asked.seconds
+            rounded = runs != asked.seconds
             origin = f"{asked.origin} as libcosim rounds it" if rounded else asked.origin
-            timing = Timing(period, asked.span, origin)
+            timing = Timing(runs, asked.span, origin)
             if rounded:
-                warnings.append(_rounded(c.name, asked, seconds, period, (step_word, base_word)))
-        steps.append(ModelStep(c.name, timing, period))
+                warnings.append(_rounded(c.name, asked, seconds, runs, (step_word, base_word)))
+        steps.append(ModelStep(c.name, timing, timestep(runs, seconds)))
     return Plan(
         master="libcosim",
         default_for=default_for,
         steps=tuple(steps),
-        exchange="common-steps",
+        exchange=EXCHANGE,
         base=seconds,
         initial={},
         warnings=tuple(warnings),

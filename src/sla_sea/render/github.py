@@ -9,6 +9,7 @@ A plain summary line per mapping follows, for the log reader.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 
 from sla_sea.codes import CODES
@@ -69,4 +70,15 @@ def render(
             lines += [command(d, None) for d in o.errors]
             continue
         lines += [command(d, o.mapping_file) for d in o.diagnostics]
-    return "\n".join(lines) + "\n" + summaries(outcomes)
+    return "\n".join(lines) + "\n" + log_lines(summaries(outcomes))
+
+
+def log_lines(text: str) -> str:
+    """``text`` as plain log lines, none of which the runner takes for a command.
+
+    The runner reads every line that starts with ``::`` (after blanks; lines end at CR or
+    LF) as a workflow command, so a line of a summary that does (an SLA named
+    ``s\\n::error::x``, a file name starting with ``::``) is prefixed.
+    """
+    parts = re.split(r"(\r\n|\r|\n)", text)
+    return "".join(f"sla-check: {p}" if p.lstrip().startswith("::") else p for p in parts)
