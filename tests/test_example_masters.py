@@ -59,6 +59,13 @@ def test_the_verdict_depends_on_the_master(
     assert (measured["min"], measured["max"]) == latency
 
 
+def test_ecos_with_its_base_step_warns_only_of_the_future() -> None:
+    """README: W406 (Ecos ignores the file's base step) goes once `--base-step` is given."""
+    exit_code, report = _check("--master", "ecos", "--base-step", "0.01")
+    assert exit_code == 0
+    assert {d["code"] for d in report["diagnostics"]} == {"W410"}  # type: ignore[index]
+
+
 def test_strict_fails_on_reads_from_the_future() -> None:
     assert _check("--master", "ecos", "--strict")[0] == 1
 
