@@ -29,6 +29,7 @@ from sla_sea.cli import main
 ROOT = FsPath(__file__).resolve().parents[1]
 FIG9 = str(ROOT / "examples/fig9/model.yaml")
 FIG9_MAP = str(ROOT / "examples/fig9/partition-1.yaml")
+SSD = str(ROOT / "examples/masters/SystemStructure.ssd")
 
 FIG9_MODELS = """
 from __future__ import annotations
@@ -291,3 +292,74 @@ class TestTheTargetsReason:
         write_atomic(link, "new\n")
         assert link.is_symlink()
         assert real.read_text(encoding="utf-8") == "new\n"
+
+
+class TestRefusedBeforeTheWork:
+    """An output whose folder is missing is refused before the solve, the drawing, the run or
+    the import: exit 2 at once, nothing written (each did the work first, then failed; the
+    import left its model file without its mapping)."""
+
+    @pytest.fixture
+    def forbidden(self, monkeypatch: pytest.MonkeyPatch) -> list[str]:
+        """The work itself fails the test if it is reached."""
+        reached: list[str] = []
+
+        def work(name: str) -> Callable[..., object]:
+            def refuse(*args: object, **kwargs: object) -> object:
+                reached.append(name)
+                raise AssertionError(f"{name} ran before the output was refused")
+
+            return refuse
+
+        import sla_sea.allocator.solve
+        import sla_sea.cli.simulate
+        import sla_sea.importers
+        import sla_sea.pictures.plot
+
+        monkeypatch.setattr(sla_sea.allocator.solve, "allocate_with", work("the solve"))
+        monkeypatch.setattr(sla_sea.pictures.plot, "render_timeline", work("the drawing"))
+        monkeypatch.setattr(sla_sea.cli.simulate, "simulate", work("the run"))
+        monkeypatch.setattr(sla_sea.importers, "read_structure", work("the import"))
+        return reached
+
+    @pytest.mark.parametrize(
+        "argv",
+        [
+            ["allocate", FIG9, "-n", "2", "-o", "{out}"],
+            ["plot", FIG9, FIG9_MAP, "-o", "{out}.png"],
+            ["simulate", FIG9, FIG9_MAP, "--models", "{models}", "--trace", "{out}"],
+            ["import", SSD, "-o", "{ok}", "--mapping-out", "{out}"],
+        ],
+        ids=["allocate", "plot", "simulate", "import"],
+    )
+    def test_a_missing_folder(
+        self,
+        argv: list[str],
+        forbidden: list[str],
+        tmp_path: FsPath,
+        capsys: pytest.CaptureFixture[str],
+    ) -> None:
+        if argv[0] in ("allocate", "plot"):
+            pytest.importorskip("cvxpy" if argv[0] == "allocate" else "matplotlib")
+        models = tmp_path / "fig9_models.py"
+        models.write_text(FIG9_MODELS, encoding="utf-8")
+        out = tmp_path / "no-such-folder" / "out.yaml"
+        ok = tmp_path / "model.yaml"
+        args = [a.format(out=out, ok=ok, models=models) for a in argv]
+        assert main(args) == 2
+        err = capsys.readouterr().err
+        assert f"the folder `{out.parent}` does not exist" in err
+        assert forbidden == []
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["fig9_models.py"]
+
+    def test_check_writable(self, tmp_path: FsPath) -> None:
+        from sla_sea.atomic import check_writable
+
+        check_writable(None)
+        check_writable("-")
+        check_writable(tmp_path / "new.yaml")  # a new file in a folder that exists
+        with pytest.raises(AtomicWriteError, match="it is a folder"):
+            check_writable(tmp_path)
+        (tmp_path / "f").write_text("x", encoding="utf-8")
+        with pytest.raises(AtomicWriteError, match="is a file, not a folder"):
+            check_writable(tmp_path / "f" / "new.yaml")

@@ -70,6 +70,35 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         raise
 
 
+def check_writable(path: str | os.PathLike[str] | None) -> None:
+    """Refuse, before any work, a target that cannot be written: no such folder, a folder,
+    a block device, a folder without write permission. ``None`` or ``-`` (stdout) passes.
+
+    A command that runs for minutes (a solve, a simulation) calls it first, so that a
+    typo in a folder name is told at once, not after the work (nothing written).
+    What only a write can tell (``/proc``, a full disk) is still told by :func:`write_atomic`.
+
+    Raises:
+        AtomicWriteError: why, in the words :func:`write_atomic` uses.
+    """
+    if path is None or os.fspath(path) == "-":
+        return
+    shown = FsPath(path)
+    kind = _kind(shown)
+    if kind == "stream":
+        return
+    if kind == "folder":
+        raise AtomicWriteError(f"cannot write `{shown}`: it is a folder; name a file in it")
+    if kind == "block device":
+        raise AtomicWriteError(f"cannot write `{shown}`: it is a block device; name a file")
+    target = FsPath(os.path.realpath(shown)) if shown.is_symlink() else shown
+    folder = target.parent if str(target.parent) else FsPath(".")
+    if not folder.is_dir():
+        raise AtomicWriteError(f"cannot write `{shown}`: {_why(target, OSError(errno.ENOENT, ''))}")
+    if not os.access(folder, os.W_OK):
+        raise AtomicWriteError(f"cannot write `{shown}`: {_why(target, OSError(errno.EACCES, ''))}")
+
+
 def _kind(path: FsPath) -> str:
     """What ``path`` names now: ``missing``, ``file``, ``folder``, ``stream``, ``block device``."""
     try:

@@ -44,9 +44,7 @@ def _add_count_options(p: argparse.ArgumentParser) -> None:
 def _add_timing_options(p: argparse.ArgumentParser) -> None:
     """How the processors' clocks are chosen, and how they exchange values."""
     p.add_argument("--timestep-rule", choices=("gcd", "free"), help="how timesteps are chosen")
-    p.add_argument(
-        "--phases", action="store_true", default=None, help="processors may get a phase"
-    )
+    p.add_argument("--phases", action="store_true", default=None, help="processors may get a phase")
     p.add_argument(
         "--exchange",
         choices=("every-step", "common-steps"),
@@ -217,6 +215,7 @@ def _run(args: argparse.Namespace) -> int:
     from sla_sea.allocator.progress import Progress  # noqa: PLC0415
     from sla_sea.allocator.solve import allocate_with  # noqa: PLC0415
     from sla_sea.app import load_allocation  # noqa: PLC0415
+    from sla_sea.atomic import AtomicWriteError, check_writable  # noqa: PLC0415
     from sla_sea.optional import require  # noqa: PLC0415
 
     # Before any work: the solver stack is an extra (exit 2, one line naming it).
@@ -225,6 +224,13 @@ def _run(args: argparse.Namespace) -> int:
     problem = _check_numbers(args) or tune.misused(args)
     if problem:
         sys.stderr.write(f"error: {problem}\n")
+        return 2
+    try:
+        # Before the solve, which can take minutes: an output that cannot be written.
+        check_writable(args.output)
+        check_writable(getattr(args, "config_out", None))
+    except AtomicWriteError as exc:
+        sys.stderr.write(f"error: {exc}\n")
         return 2
     if args.tune_steps:
         return tune.run(args)

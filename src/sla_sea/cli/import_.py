@@ -80,7 +80,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
+    from sla_sea.atomic import AtomicWriteError, check_writable, write_atomic  # noqa: PLC0415
     from sla_sea.importers import Timing, read_structure  # noqa: PLC0415
     from sla_sea.importers.to_sla import choose_unit, timings  # noqa: PLC0415
     from sla_sea.importers.yaml_out import mapping_yaml, model_yaml  # noqa: PLC0415
@@ -93,6 +93,13 @@ def run(args: argparse.Namespace) -> int:
         *([args.mapping_out] if args.mapping_out else []),
     ]
     if _refused(files, [args.config]):
+        return 2
+    try:
+        # Both outputs before anything is written: no model file without its mapping.
+        for target in files:
+            check_writable(target)
+    except AtomicWriteError as exc:
+        sys.stderr.write(f"error: {exc}\n")
         return 2
     limits = LoadLimits(
         max_bytes=args.max_bytes, max_elements=args.max_elements, max_depth=args.max_depth
@@ -255,4 +262,3 @@ def _future(
     sla = replace(sla, fmus=frozenset(m.name for m in imported))
     sea = plan.sea(unit, Reporter())
     return future_warnings(sla, sea) if sea is not None else []
-

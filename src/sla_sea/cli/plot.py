@@ -83,6 +83,13 @@ def run(args: argparse.Namespace) -> int:
             "  = help: name the output `timeline.svg` or `timeline.png`\n"
         )
         return 2
+    from sla_sea.atomic import AtomicWriteError, check_writable, write_atomic  # noqa: PLC0415
+
+    try:
+        check_writable(args.output)  # before the drawing, which can take seconds
+    except AtomicWriteError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
     mappings = [args.mapping] if args.mapping is not None else []
     inputs = load_inputs(args.model, mappings, master=master_choice(args))
     sla = inputs.sla
@@ -116,8 +123,6 @@ def run(args: argparse.Namespace) -> int:
     except PlotError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-    from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
-
     try:
         write_atomic(args.output, data)
     except AtomicWriteError as exc:

@@ -17,6 +17,7 @@ from types import ModuleType
 from typing import Any
 
 from sla_sea.app import load_inputs
+from sla_sea.atomic import AtomicWriteError, check_writable
 from sla_sea.cli.options import assignment, host_port, port_ref, positive_number
 from sla_sea.cli.simulate_failures import clear_trace, shown, stopped, user_failure
 from sla_sea.cli.simulate_figures import format_metrics, short_run_warning
@@ -293,6 +294,10 @@ def run(args: argparse.Namespace) -> int:
         return _fail(problem)
     number = scenario.number if scenario else args.scenario
     try:
+        check_writable(args.trace)  # before the run: its trace would be lost after it
+    except AtomicWriteError as exc:
+        return _fail(str(exc))
+    try:
         removed = args.trace if clear_trace(args.trace) else None
     except OSError as exc:
         return _fail(f"`--trace {args.trace}`: cannot replace the older file: {exc.strerror}")
@@ -345,7 +350,7 @@ def _report(
     if args.trace == "-":
         sys.stdout.write(result.to_csv())
     elif args.trace:
-        from sla_sea.atomic import AtomicWriteError, write_atomic  # noqa: PLC0415
+        from sla_sea.atomic import write_atomic  # noqa: PLC0415
 
         try:
             write_atomic(args.trace, result.to_csv())
