@@ -74,6 +74,17 @@ class TestFig9Picture:
             "newest data: A@10 (age 0) via A -> C",
         ]
 
+    def test_a_violation_outside_the_window_says_so(self, fig9_report: sla_sea.Report) -> None:
+        """[100, 140) holds no instance of the violation drawn (C@10): its legend says it is
+        not drawn (it described arrows the picture did not have); [0, 20) is unchanged."""
+        fig = plot_timeline(timeline_of(fig9_report), start=100, stop=140)
+        header = " ".join(legend_texts(fig)[0].split())
+        assert header.startswith("c-coincident: C@10 combines data whose origins spread 10")
+        assert header.endswith("(not drawn: outside [100, 140); leave out --from/--to)")
+        assert _arrows(fig) == []
+        fig = plot_timeline(timeline_of(fig9_report), start=0, stop=20)
+        assert "not drawn" not in " ".join(legend_texts(fig))
+
     def test_path_draws_every_read_in_the_window(self, fig9_report: sla_sea.Report) -> None:
         """The path `A -> C` over [0, 30) gives one arrow per C instance (C@0, C@10, C@20)."""
         path = fig9_report.sla.constraints[0].paths[0]  # type: ignore[union-attr]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Iterator, Sequence
+from dataclasses import replace
 from math import ceil
 from typing import TYPE_CHECKING, Any
 
@@ -123,6 +124,19 @@ def _title(timeline: Timeline, report: Report | None, start: int, stop: int) -> 
     return f"{where}: {verdict}; {window}"
 
 
+def _outside(drawn: Drawn, start: int, stop: int) -> None:
+    """A violation the chosen window leaves out says so, and where it is, in its legend.
+
+    Its arrows and its red box are not drawn: the legend must not describe them as if
+    they were there (`--from 100 --to 140` on Fig. 9 showed "C@10 combines ..." and no
+    arrow). The violation repeats; leaving out the window draws the first one.
+    """
+    for k, (h, first) in enumerate(drawn.bold):
+        if not any(start <= i.time < stop for i in h.instances | {first}):
+            note = f" (not drawn: outside [{start}, {stop}); leave out --from/--to)"
+            drawn.bold[k] = (replace(h, label=h.label + note), first)
+
+
 def plot_timeline(
     timeline: Timeline,
     *,
@@ -177,6 +191,8 @@ def plot_timeline(
             " an earlier window with the same phase shows the same steps"
         )
         raise PlotError(msg)
+    if start is not None or stop is not None:
+        _outside(planner.drawn, win.start, win.stop)
     got = planner.plan(win)
     if isinstance(got, str) and start is None and stop is None and not compress:
         # The window was ours to choose: the longest readable one, or, around
